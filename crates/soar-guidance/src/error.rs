@@ -42,6 +42,14 @@ pub enum GuidanceError {
         /// What is wrong with the line.
         message: String,
     },
+    /// The optimizer found no optimal cycle for a tracking controller.
+    #[error("{field}: no optimal cycle: {reason}")]
+    NoOptimalCycle {
+        /// Field path of the controller.
+        field: String,
+        /// Why, in the optimizer's words.
+        reason: String,
+    },
     /// A gamepad could not be opened (feature `gamepad`).
     #[error("gamepad: {0}")]
     Gamepad(String),

@@ -14,6 +14,7 @@ pub mod point_mass;
 pub mod schedule;
 pub mod spec;
 pub mod tabulated;
+pub mod tracking;
 pub mod waypoint;
 
 use std::fmt::Debug;
@@ -44,6 +45,10 @@ pub use spec::{
     SixDofController, SixDofControllerSpec,
 };
 pub use tabulated::{TabulatedPointMassControls, TabulatedPointMassSpec};
+pub use tracking::{
+    CycleObjective, CycleRequest, CycleSource, CycleTracker, OptimalCycleSpec,
+    PointMassCycleTracker, ReferenceCycle, ReferenceSample, SixDofCycleTracker, SixDofLift,
+};
 pub use waypoint::{
     THESIS_CAPTURE_RADIUS_M, Waypoint, WaypointConfig, WaypointController, WaypointEnd,
 };

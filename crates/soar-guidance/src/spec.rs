@@ -29,6 +29,10 @@ use crate::fixed::{FixedControls, Interpolation, ScriptEnd, ScriptedControls};
 use crate::pilot::{PilotInput, PilotInputConfig, SyntheticAxes, open_axis_source};
 use crate::point_mass::{PointMassAirframe, PointMassAutopilot, PointMassAutopilotConfig};
 use crate::schedule::{ScheduleConfig, ScheduleTracker, ScheduledManeuverController};
+use crate::tracking::{
+    CycleSource, OptimalCycleSpec, PointMassCycleTracker, SIX_DOF_LIFT_MARGIN, SixDofCycleTracker,
+    SixDofLift, reference_for,
+};
 use crate::waypoint::{WaypointConfig, WaypointController, default_period_s};
 use crate::{Controller, ControllerStatus, Observation, PointMassCommand, SurfaceCommand};
 use soar_dynamics::PointMassControls;
@@ -51,8 +55,12 @@ pub struct BuildContext<'a> {
     pub read_text: Option<TextReader<'a>>,
     /// Receives messages for the user (which pilot-input device is used).
     pub notify: Option<&'a dyn Fn(&str)>,
-    /// The point-mass airframe, for the point-mass autopilot.
+    /// The point-mass airframe, for the point-mass autopilot and tracker.
     pub point_mass: Option<PointMassAirframe>,
+    /// The optimizer, for the `OptimalCycle` trackers (the scenario layer provides it).
+    pub optimal_cycle: Option<CycleSource<'a>>,
+    /// The 6-DoF airframe's lift curve, for the 6-DoF `OptimalCycle` tracker.
+    pub six_dof_lift: Option<SixDofLift>,
 }
 
 impl std::fmt::Debug for BuildContext<'_> {
@@ -62,6 +70,8 @@ impl std::fmt::Debug for BuildContext<'_> {
             .field("read_text", &self.read_text.is_some())
             .field("notify", &self.notify.is_some())
             .field("point_mass", &self.point_mass)
+            .field("optimal_cycle", &self.optimal_cycle.is_some())
+            .field("six_dof_lift", &self.six_dof_lift)
             .finish()
     }
 }
@@ -126,6 +136,10 @@ pub enum SixDofControllerSpec {
     Pilot(PilotInputConfig),
     /// The talk's scheduled maneuver tracked by the cascade ([`ScheduleTracker`]).
     Scheduled(ScheduledSpec),
+    /// The scenario's optimal cycle (soar-trajopt), tracked through the cascade
+    /// ([`SixDofCycleTracker`]); needs [`BuildContext::optimal_cycle`] and
+    /// [`BuildContext::six_dof_lift`].
+    OptimalCycle(OptimalCycleSpec),
 }
 
 /// A maneuver schedule tracked by the 6-DoF cascade.
@@ -176,6 +190,23 @@ impl SixDofControllerSpec {
                 Box::new(DsCycleController::new(*c, context.stall_speed_mps)?)
             }
             Self::Scheduled(s) => Box::new(ScheduleTracker::new(s.schedule, s.autopilot)?),
+            Self::OptimalCycle(s) => {
+                let lift = context
+                    .six_dof_lift
+                    .ok_or_else(|| GuidanceError::Inconsistent {
+                        field: "optimal_cycle".to_owned(),
+                        expected: "the airframe's lift curve in the build context (the scenario \
+                               layer provides it)"
+                            .to_owned(),
+                    })?;
+                let reference = reference_for(
+                    s,
+                    context.optimal_cycle,
+                    Some(lift.cl_max),
+                    SIX_DOF_LIFT_MARGIN,
+                )?;
+                Box::new(SixDofCycleTracker::new(reference, s, lift)?)
+            }
             Self::Pilot(c) => {
                 let (source, message) = open_axis_source(Box::new(SyntheticAxes::default()));
                 if let Some(notify) = context.notify {
@@ -201,6 +232,10 @@ pub enum PointMassControllerSpec {
     /// Lift coefficient and bank from a table, open loop
     /// ([`crate::TabulatedPointMassControls`]): an optimal cycle replayed.
     Table(crate::TabulatedPointMassSpec),
+    /// The scenario's optimal cycle (soar-trajopt), tracked in closed loop
+    /// ([`PointMassCycleTracker`]); needs [`BuildContext::optimal_cycle`] and
+    /// [`BuildContext::point_mass`].
+    OptimalCycle(OptimalCycleSpec),
 }
 
 /// The dynamic-soaring cycle on the point-mass model.
@@ -231,6 +266,25 @@ impl PointMassControllerSpec {
                     context.stall_speed_mps,
                     inner,
                 )?))
+            }
+            Self::OptimalCycle(s) => {
+                let airframe = context
+                    .point_mass
+                    .ok_or_else(|| GuidanceError::Inconsistent {
+                        field: "optimal_cycle".to_owned(),
+                        expected:
+                            "the point-mass airframe in the build context (the scenario layer \
+                               provides it)"
+                                .to_owned(),
+                    })?;
+                let reference =
+                    reference_for(s, context.optimal_cycle, Some(airframe.cl_max), 0.0)?;
+                Box::new(PointMassCycleTracker::new(
+                    reference,
+                    s,
+                    (airframe.cl_min, airframe.cl_max),
+                    airframe.max_thrust_n,
+                )?)
             }
         })
     }

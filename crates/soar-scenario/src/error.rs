@@ -78,6 +78,16 @@ pub enum ScenarioError {
         #[source]
         source: soar_aero::AeroError,
     },
+    /// A tracking controller (`OptimalCycle`) has no optimal cycle to fly in this scenario: the
+    /// optimizer's reason (the wind below the cycle's minimum, an infeasible floor, a solve that
+    /// did not converge).
+    #[error("{}: field `model.controller`: no optimal cycle: {reason}", path.display())]
+    NoOptimalCycle {
+        /// The scenario file.
+        path: PathBuf,
+        /// Why, in the optimizer's words, with the scenario field behind it.
+        reason: String,
+    },
     /// Writing an output failed.
     #[error(transparent)]
     Output(#[from] OutputError),

@@ -5,6 +5,7 @@
 pub mod analysis;
 mod error;
 pub mod observer;
+pub mod optimal;
 pub mod output;
 pub mod overrides;
 pub mod parse;

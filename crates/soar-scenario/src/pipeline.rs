@@ -19,7 +19,7 @@ use soar_dynamics::{
     SurfaceControls, TrimRequest, trim_straight,
 };
 use soar_guidance::{
-    BuildContext, Controller, GuidanceError, PointMassAirframe, PointMassCommand,
+    BuildContext, Controller, CycleRequest, GuidanceError, PointMassAirframe, PointMassCommand,
     PointMassController, PointMassControllerSpec, SixDofControllerSpec, SurfaceCommand,
 };
 
@@ -147,6 +147,19 @@ fn dynamics_error(path: &Path, field: &str, error: impl std::fmt::Display) -> Sc
     ScenarioError::invalid(path, field, error.to_string())
 }
 
+/// A controller that does not build: its own error at `model.controller`, or, for a tracker
+/// whose optimal cycle does not exist, [`ScenarioError::NoOptimalCycle`] (so that a minimum-wind
+/// search counts it as a wind that does not sustain).
+fn controller_error(path: &Path, error: GuidanceError) -> ScenarioError {
+    match error {
+        GuidanceError::NoOptimalCycle { reason, .. } => ScenarioError::NoOptimalCycle {
+            path: path.to_owned(),
+            reason,
+        },
+        other => dynamics_error(path, "model.controller", other),
+    }
+}
+
 /// What every model's preparation shares.
 struct Common<'a> {
     env: Environment<'a, AtmosphereModel, WindModel>,
@@ -188,11 +201,14 @@ fn prepare_inner<'a>(
     for warning in crate::validate::warnings(scenario, path) {
         notify(&format!("warning: {warning}"));
     }
+    let cycle_source = |request: &CycleRequest| crate::optimal::reference_cycle(loaded, request);
     let context = BuildContext {
         stall_speed_mps: Some(common.stall_speed_mps),
         read_text: Some(&read_text),
         notify: Some(&notify),
         point_mass: None,
+        optimal_cycle: Some(&cycle_source),
+        six_dof_lift: crate::optimal::six_dof_lift(&loaded.airframe),
     };
     let (flight, limits) = match &scenario.model {
         ModelSpec::SixDof { controller } => {
@@ -293,9 +309,7 @@ fn prepare_six_dof<'a>(
         .map_err(|e| dynamics_error(path, "airframe", e))?;
     // The scenario's own controller is not built when it is replaced.
     let built = match controller_override {
-        None => Ok(spec
-            .build(context)
-            .map_err(|e| dynamics_error(path, "model.controller", e))?),
+        None => Ok(spec.build(context).map_err(|e| controller_error(path, e))?),
         Some(factory) => Err(factory),
     };
     let (state, controls) = six_dof_start(loaded, common, &model)?;
@@ -370,14 +384,12 @@ fn prepare_point_mass<'a>(
     let model = PointMassModel::from_airframe(&loaded.airframe)
         .map_err(|e| dynamics_error(path, "airframe", e))?;
     let context = BuildContext {
-        stall_speed_mps: context.stall_speed_mps,
-        read_text: context.read_text,
-        notify: context.notify,
         point_mass: Some(PointMassAirframe::of_model(&model)),
+        ..*context
     };
     let controller = spec
         .build(&context)
-        .map_err(|e| dynamics_error(path, "model.controller", e))?;
+        .map_err(|e| controller_error(path, e))?;
     let state = PointMassState::from_condition(&common.condition)
         .map_err(|e| dynamics_error(path, "initial", e))?;
     Ok(PreparedFlight::PointMass {
