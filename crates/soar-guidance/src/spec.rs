@@ -234,8 +234,8 @@ pub enum PointMassControllerSpec {
     Table(crate::TabulatedPointMassSpec),
     /// The scenario's optimal cycle (soar-trajopt), tracked in closed loop
     /// ([`PointMassCycleTracker`]); needs [`BuildContext::optimal_cycle`] and
-    /// [`BuildContext::point_mass`].
-    OptimalCycle(OptimalCycleSpec),
+    /// [`BuildContext::point_mass`]. Boxed: the spec carries an optional 6-DoF autopilot.
+    OptimalCycle(Box<OptimalCycleSpec>),
 }
 
 /// The dynamic-soaring cycle on the point-mass model.
@@ -402,7 +402,7 @@ mod tests {
             stall_speed_mps: Some(12.0),
             read_text: Some(&reader),
             notify: Some(&notify),
-            point_mass: None,
+            ..BuildContext::default()
         };
         let o = Observation::level(0.0, 20.0, 20.0);
         for (text, phase) in [

@@ -132,6 +132,7 @@ pub struct ReferenceCycle {
     samples: Vec<ReferenceSample>,
     period_s: f64,
     wing_loading_n_m2: f64,
+    height_range_m: (f64, f64),
     sigma: [f64; 3],
     /// What the cycle is, for the user (objective, wind scale, lowest point).
     pub description: String,
@@ -224,6 +225,7 @@ impl ReferenceCycle {
             samples,
             period_s,
             wing_loading_n_m2,
+            height_range_m: (h_min, h_max),
             sigma,
             description: description.into(),
         })
@@ -237,6 +239,11 @@ impl ReferenceCycle {
     /// The samples.
     pub fn samples(&self) -> &[ReferenceSample] {
         &self.samples
+    }
+
+    /// The lowest and highest heights of the cycle, m.
+    pub fn height_range_m(&self) -> (f64, f64) {
+        self.height_range_m
     }
 
     /// Wing loading m g / S implied by the reference, N/m².
@@ -381,6 +388,10 @@ pub struct OptimalCycleSpec {
     /// Feedback gains.
     #[serde(default)]
     pub gains: TrackingGains,
+    /// How far ahead on the cycle the feedforward load and bank are read, s (default 0 for the
+    /// point mass, whose bank and lift act at once, and [`SIX_DOF_PREVIEW_S`] for the 6-DoF model).
+    #[serde(default)]
+    pub preview_s: Option<f64>,
     /// The 6-DoF inner loops (pitch, bank, sideslip); `None`: the cascade's defaults with the
     /// pitch limits opened to ±85° (a dive is steeper than the thesis' −17°) and the bank limit
     /// at `bank_max_deg`. Not accepted for the point mass.
@@ -405,6 +416,10 @@ fn default_bank_max_deg() -> f64 {
 /// How far below the tracker's bank limit the reference cycle stays, degrees (assumed: the
 /// heading corrections of the tracker need about 10° at the cycles' bottom turns).
 pub const BANK_MARGIN_DEG: f64 = 10.0;
+
+/// Default preview of the 6-DoF tracker, s (assumed, tuned on the thesis' Albatross UAV: about
+/// the time its bank loop takes to roll 30°).
+pub const SIX_DOF_PREVIEW_S: f64 = 0.4;
 
 /// Default lift margin of the 6-DoF tracker (spec docs).
 pub const SIX_DOF_LIFT_MARGIN: f64 = 0.1;
@@ -437,6 +452,9 @@ impl OptimalCycleSpec {
             "in [0, 1]",
         )?;
         positive("optimal_cycle.period_s", self.period_s)?;
+        if let Some(p) = self.preview_s {
+            in_range("optimal_cycle.preview_s", p, 0.0, 5.0, "in [0, 5] s")?;
+        }
         self.gains.validate("optimal_cycle.gains")
     }
 
@@ -493,6 +511,7 @@ pub struct CycleTracker {
     lift_range: (f64, f64),
     powered_duration_s: f64,
     powered_throttle: f64,
+    preview_s: f64,
     start_time_s: Option<f64>,
     phase_s: f64,
     cycles: u32,
@@ -513,6 +532,7 @@ impl CycleTracker {
         reference: ReferenceCycle,
         spec: &OptimalCycleSpec,
         lift_range: (f64, f64),
+        default_preview_s: f64,
     ) -> Result<Self> {
         spec.validate()?;
         Ok(Self {
@@ -522,6 +542,7 @@ impl CycleTracker {
             lift_range,
             powered_duration_s: spec.powered_duration_s,
             powered_throttle: spec.powered_throttle,
+            preview_s: spec.preview_s.unwrap_or(default_preview_s),
             start_time_s: None,
             phase_s: 0.0,
             cycles: 0,
@@ -581,12 +602,20 @@ impl CycleTracker {
         let v = observation.airspeed_mps.max(1.0);
         let gamma = observation.flight_path_air_rad;
         // Energy above the reference's at this phase is flown as height above its path (at the
-        // reference's airspeed), never below it: a surplus is then spent where the shear is
-        // weaker, a deficit flies the path itself, slower.
+        // reference's airspeed): a surplus is then spent where the shear is weaker.
         let energy_height_m = observation.height_m() + v * v / (2.0 * g);
         let reference_energy_height_m = r.height_m + r.airspeed_mps.powi(2) / (2.0 * g);
-        let height_offset_m = (energy_height_m - reference_energy_height_m).max(0.0);
-        let target_height_m = r.height_m + height_offset_m;
+        let surplus_m = energy_height_m - reference_energy_height_m;
+        let target_height_m = if surplus_m >= 0.0 {
+            r.height_m + surplus_m
+        } else {
+            // A deficit lowers the path in proportion to the height above the cycle's lowest
+            // point: the bottom stays where it was designed, the top comes down by the deficit
+            // and is reached at the reference's airspeed.
+            let (low, high) = self.reference.height_range_m();
+            let above = ((r.height_m - low) / (high - low).max(1.0)).clamp(0.0, 1.0);
+            r.height_m + surplus_m * above
+        };
         let gamma_c = r.flight_path_rad
             + (gains.height_per_s * (target_height_m - observation.height_m()) / v).atan();
         // The same path at the aircraft's own speed: the reference's rates scale with V / V_r
@@ -599,12 +628,15 @@ impl CycleTracker {
         let heading_rate_c = point.heading_rate_radps * speed_ratio
             + (gains.heading_per_s * wrap_pi(r.heading_rad - observation.heading_air_rad))
                 .clamp(-HEADING_CORRECTION_MAX_RADPS, HEADING_CORRECTION_MAX_RADPS);
-        let (sin_mu_r, cos_mu_r) = r.bank_rad.sin_cos();
-        let n_vertical = r.load_factor * cos_mu_r
+        // The load and bank of the optimum `preview_s` ahead: the feedforward leads by the time
+        // the model needs to roll and pitch onto it.
+        let ahead = self.reference.at(self.phase_s + self.preview_s).sample;
+        let (sin_mu_r, cos_mu_r) = ahead.bank_rad.sin_cos();
+        let n_vertical = ahead.load_factor * cos_mu_r
             + (v * gamma_rate_c - r.airspeed_mps * point.flight_path_rate_radps) / g
             + gamma.cos()
             - r.flight_path_rad.cos();
-        let n_horizontal = r.load_factor * sin_mu_r
+        let n_horizontal = ahead.load_factor * sin_mu_r
             + (v * gamma.cos() * heading_rate_c
                 - r.airspeed_mps * r.flight_path_rad.cos() * point.heading_rate_radps)
                 / g;
@@ -691,7 +723,7 @@ impl PointMassCycleTracker {
             });
         }
         Ok(Self {
-            tracker: CycleTracker::new(reference, spec, lift_range)?,
+            tracker: CycleTracker::new(reference, spec, lift_range, 0.0)?,
             max_thrust_n,
             period_s: spec.period_s,
         })
@@ -773,21 +805,33 @@ impl SixDofCycleTracker {
     ) -> Result<Self> {
         positive("optimal_cycle.lift_slope_per_rad", lift.lift_slope_per_rad)?;
         let autopilot = spec.autopilot.unwrap_or_else(|| {
-            let mut c = AutopilotConfig::default();
-            c.pitch_min_rad = -85f64.to_radians();
-            c.pitch_max_rad = 85f64.to_radians();
-            c.bank_limit_rad = spec.bank_max_deg.to_radians();
-            // The tracker limits α itself (alpha_max_rad); the cascade's limit assumes a pitch
-            // command on top of a flight-path one.
-            c.alpha_limit_rad = None;
-            c
+            let cascade = AutopilotConfig::default();
+            let surface = cascade.bank.output_max;
+            AutopilotConfig {
+                pitch_min_rad: -85f64.to_radians(),
+                pitch_max_rad: 85f64.to_radians(),
+                bank_limit_rad: spec.bank_max_deg.to_radians(),
+                // A stiffer bank loop than the cascade's 0.5 / 0.1 / 0.3 (tuned for heading
+                // changes in level flight): the cycle reverses its bank by 130° in about a second
+                // at the bottom and the top. Measured on the thesis' Albatross UAV at 30 ft/s
+                // (issue 16): kp 0.5 ends in ground contact in the fourth cycle, kp 1 to 3
+                // sustain 30 cycles; kp 2 / kd 0.5 is the middle of that range.
+                bank: crate::pid::PidConfig {
+                    rate_limit_per_s: cascade.bank.rate_limit_per_s,
+                    ..crate::pid::PidConfig::new(2.0, 0.1, 0.5, -surface, surface)
+                },
+                // The tracker limits α itself (alpha_max_rad); the cascade's limit assumes a
+                // pitch command on top of a flight-path one.
+                alpha_limit_rad: None,
+                ..cascade
+            }
         });
         let alpha_max_rad = spec
             .alpha_max_rad
             .unwrap_or(lift.stall_alpha_rad - 1f64.to_radians());
         finite("optimal_cycle.alpha_max_rad", alpha_max_rad)?;
         Ok(Self {
-            tracker: CycleTracker::new(reference, spec, (-0.5, lift.cl_max))?,
+            tracker: CycleTracker::new(reference, spec, (-0.5, lift.cl_max), SIX_DOF_PREVIEW_S)?,
             autopilot: Autopilot::new(autopilot, "optimal_cycle.autopilot")?,
             lift,
             alpha_max_rad,
