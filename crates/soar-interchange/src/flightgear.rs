@@ -562,7 +562,7 @@ pub enum FlightGearError {
 }
 
 impl FlightGearError {
-    /// Whether the user's input is at fault (exit code 2) rather than the machine (1).
+    /// Whether the user's input is at fault (exit code 3) rather than the machine (1).
     pub fn is_input_error(&self) -> bool {
         !matches!(self, Self::Socket(_))
     }

@@ -2,6 +2,7 @@
 #![warn(missing_docs)]
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
+pub mod cluster;
 pub mod feasibility;
 pub mod min_wind;
 pub mod optimize;

@@ -112,7 +112,7 @@ fn scenario_field_hint(error: &TrajoptError) -> String {
 }
 
 impl OptimizeError {
-    /// Whether the error is the user's input (exit code 2): an invalid or infeasible problem.
+    /// Whether the error is the user's input (exit code 3): an invalid or infeasible problem.
     pub fn is_input_error(&self) -> bool {
         match self {
             Self::Scenario(e) => e.is_input_error(),

@@ -104,7 +104,7 @@ impl ScenarioError {
         }
     }
 
-    /// Whether the error is the user's input (exit code 2) rather than the environment's.
+    /// Whether the error is the user's input (exit code 3) rather than the environment's.
     pub fn is_input_error(&self) -> bool {
         !matches!(self, Self::Output(_))
     }

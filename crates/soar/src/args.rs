@@ -13,7 +13,7 @@ use soar_scenario::{LoadedScenario, ScenarioError};
 
 /// Dynamic-soaring flight simulation: 6-DoF and point-mass models in wind gradients.
 #[derive(Debug, Parser)]
-#[command(name = "soar", version, about, long_about = None)]
+#[command(name = "soar", version, about, long_about = None, after_help = crate::commands::EXIT_CODES_HELP)]
 pub(crate) struct Cli {
     #[command(subcommand)]
     pub command: Command,
@@ -22,10 +22,13 @@ pub(crate) struct Cli {
 #[derive(Debug, Subcommand)]
 pub(crate) enum Command {
     /// Run a scenario file and write summary.json and trajectory.csv.
+    #[command(after_help = crate::commands::EXIT_CODES_HELP)]
     Run(RunArgs),
     /// Run the cross product of parameter ranges in parallel, one CSV row per case.
+    #[command(after_help = crate::commands::EXIT_CODES_HELP)]
     Sweep(SweepArgs),
     /// Merge sweep folders (shards of one sweep) into one.
+    #[command(after_help = crate::commands::EXIT_CODES_HELP)]
     Merge(MergeArgs),
     /// Close a point-mass scheduled cycle: solve the start height and flight-path mean for which
     /// one cycle returns to its start (energy and height closed), and print them as `--set`s.
@@ -147,12 +150,16 @@ pub(crate) struct SweepArgs {
     /// Worker threads [default: one per core].
     #[arg(long)]
     pub jobs: Option<usize>,
-    /// Run only shard I (0-based) of `--of N`: the cases k with k mod N = I.
-    #[arg(long, requires = "of", default_value_t = 0)]
-    pub shard: usize,
-    /// Number of shards.
-    #[arg(long, default_value_t = 1)]
-    pub of: usize,
+    /// Run only shard I (0-based) of `--of N`: the cases k with k mod N = I. `auto` reads I and
+    /// N from a SLURM job array (SLURM_ARRAY_TASK_ID, _MIN, _STEP, _COUNT), a Kubernetes Indexed
+    /// Job (JOB_COMPLETION_INDEX, with --of N) or an AWS Batch array job
+    /// (AWS_BATCH_JOB_ARRAY_INDEX, _SIZE).
+    #[arg(long, value_name = "I|auto")]
+    pub shard: Option<ShardArg>,
+    /// Number of shards (with --shard I; with --shard auto, the count of a Kubernetes Indexed
+    /// Job, and elsewhere a check against the scheduler's).
+    #[arg(long, value_name = "N")]
+    pub of: Option<usize>,
     /// Output directory [default: out/sweep-<file stem>/]; rerunning into it resumes.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -162,6 +169,28 @@ pub(crate) struct SweepArgs {
     /// Print nothing but errors.
     #[arg(long)]
     pub quiet: bool,
+}
+
+/// `--shard I` or `--shard auto`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum ShardArg {
+    /// `--shard I`.
+    Index(usize),
+    /// `--shard auto`: from the scheduler's environment.
+    Auto,
+}
+
+impl std::str::FromStr for ShardArg {
+    type Err = String;
+
+    fn from_str(text: &str) -> Result<Self, Self::Err> {
+        if text == "auto" {
+            return Ok(Self::Auto);
+        }
+        text.parse::<usize>()
+            .map(Self::Index)
+            .map_err(|_| format!("expected a shard index I ≥ 0 or `auto`, got `{text}`"))
+    }
 }
 
 /// `soar merge`.

@@ -34,7 +34,7 @@ fn assert_input_error(output: &Output, expected: &[&str]) {
     let message = stderr(output);
     assert_eq!(
         output.status.code(),
-        Some(2),
+        Some(3),
         "exit code, stderr: {message}"
     );
     assert!(!message.contains("panicked"), "panicked: {message}");
@@ -132,8 +132,14 @@ fn nan_is_rejected() {
 
 #[test]
 fn malformed_override_is_an_input_error() {
+    // Malformed before any file is read: clap refuses it, with its usage code 2.
     let output = soar(&["run", &format!("scenarios/{BASE}"), "--set", "duration_s"]);
-    assert_input_error(&output, &["PATH=VALUE"]);
+    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert!(
+        stderr(&output).contains("PATH=VALUE"),
+        "{}",
+        stderr(&output)
+    );
 }
 
 #[test]

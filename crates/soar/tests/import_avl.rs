@@ -79,7 +79,7 @@ fn import_writes_an_airframe_that_check_accepts() {
     assert!(String::from_utf8_lossy(&check.stdout).contains("(airframe `avl-albatross`)"));
     // Re-importing over it needs --force.
     let again = soar(&args);
-    assert_exit(&again, 2, &["exists; pass --force to overwrite it"]);
+    assert_exit(&again, 3, &["exists; pass --force to overwrite it"]);
 }
 
 /// With the shipped airframe as template (mass, inertia, 600 W motor, polar limits, stall), the
@@ -126,7 +126,7 @@ fn imported_airframe_passes_check_in_a_scenario() {
 }
 
 #[test]
-fn missing_and_bad_options_exit_2_naming_them() {
+fn missing_and_bad_options_are_refused_naming_them() {
     let dir = scratch("errors");
     let out = dir.join("x.ron");
     let out = out.to_str().unwrap();
@@ -140,21 +140,21 @@ fn missing_and_bad_options_exit_2_naming_them() {
     args.extend(["--controls", "elevator=flap"]);
     assert_exit(
         &soar(&args),
-        2,
+        3,
         &["has no control `flap` (it has d1 `elevator`, d2 `aileron`, d3 `rudder`)"],
     );
     // Malformed inertia.
     let mut args = vec!["import", "avl", st.as_str(), "--out", out];
     args.extend(OPTIONS);
     args[8] = "8.0,0.7";
-    assert_exit(&soar(&args), 2, &["--inertia: expected IXX,IYY,IZZ[,IXZ]"]);
+    assert_exit(&soar(&args), 3, &["--inertia: expected IXX,IYY,IZZ[,IXZ]"]);
     // A negative mass.
     let mut args = vec!["import", "avl", st.as_str(), "--out", out];
     args.extend(OPTIONS);
     args[6] = "-2";
     assert_exit(
         &soar(&args),
-        2,
+        3,
         &["--mass: expected a mass in kg (> 0), found -2"],
     );
     // A damaged .st file: the message names the file and line.
@@ -165,7 +165,7 @@ fn missing_and_bad_options_exit_2_naming_them() {
     args.extend(OPTIONS);
     assert_exit(
         &soar(&args),
-        2,
+        3,
         &["damaged.st:51: expected a number after `Cmq =`, found `oops`"],
     );
     assert!(!std::path::Path::new(out).exists());

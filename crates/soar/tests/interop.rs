@@ -83,14 +83,14 @@ fn realtime_run_completes_and_reports() {
 #[test]
 fn speed_without_realtime_is_an_input_error() {
     let output = soar(&["run", BASE, "--speed", "2"]);
-    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert_eq!(output.status.code(), Some(3), "{}", stderr(&output));
     assert!(stderr(&output).contains("--realtime"));
 }
 
 #[test]
 fn non_positive_speed_is_an_input_error() {
     let output = soar(&["run", BASE, "--realtime", "--speed", "0"]);
-    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert_eq!(output.status.code(), Some(3), "{}", stderr(&output));
     assert!(stderr(&output).contains("--speed"));
 }
 
@@ -307,7 +307,7 @@ fn flightgear_stream_reaches_a_loopback_receiver() {
 #[test]
 fn malformed_flightgear_address_is_an_input_error() {
     let output = soar(&["run", BASE, "--flightgear", "no-port-here"]);
-    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert_eq!(output.status.code(), Some(3), "{}", stderr(&output));
     assert!(stderr(&output).contains("HOST:PORT"), "{}", stderr(&output));
     let output = soar(&[
         "run",
@@ -317,6 +317,6 @@ fn malformed_flightgear_address_is_an_input_error() {
         "--fg-rate",
         "0",
     ]);
-    assert_eq!(output.status.code(), Some(2), "{}", stderr(&output));
+    assert_eq!(output.status.code(), Some(3), "{}", stderr(&output));
     assert!(stderr(&output).contains("--fg-rate"), "{}", stderr(&output));
 }

@@ -81,6 +81,7 @@ fn one_optimum_writes_json_csv_a_replayable_scenario_and_its_replay() {
 
 #[test]
 fn bad_objective_and_turn_are_input_errors() {
+    // Both are parsed by clap: its usage code 2.
     let output = soar(&["optimize", SACHS, "--objective", "fastest"]);
     assert_eq!(output.status.code(), Some(2), "{}", text(&output));
     assert!(
@@ -95,6 +96,6 @@ fn bad_objective_and_turn_are_input_errors() {
 #[test]
 fn a_misspelt_override_is_an_input_error() {
     let output = soar(&["optimize", SACHS, "--set", "optimize.objective=Fastest"]);
-    assert_eq!(output.status.code(), Some(2), "{}", text(&output));
+    assert_eq!(output.status.code(), Some(3), "{}", text(&output));
     assert!(!text(&output).contains("panicked"));
 }

@@ -85,7 +85,7 @@ fn sweep_rejects_malformed_ranges_and_shards() {
         ][..],
     ] {
         let output = soar(args);
-        assert_eq!(output.status.code(), Some(2), "{args:?}: {}", text(&output));
+        assert_eq!(output.status.code(), Some(3), "{args:?}: {}", text(&output));
     }
 }
 
@@ -133,7 +133,7 @@ fn min_wind_prints_its_bracket_and_writes_json() {
         "--out",
         &out,
     ]);
-    assert_eq!(bad.status.code(), Some(2), "{}", text(&bad));
+    assert_eq!(bad.status.code(), Some(3), "{}", text(&bad));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -160,7 +160,7 @@ fn profile_and_feasibility_write_csv() {
     assert!(text(&output).contains("F > 1 at"), "{}", text(&output));
     assert_eq!(std::fs::read_to_string(&out).unwrap().lines().count(), 81);
     let bad = soar(&["profile", BASE, "--altitudes=-5..10:1"]);
-    assert_eq!(bad.status.code(), Some(2));
+    assert_eq!(bad.status.code(), Some(3));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -174,7 +174,7 @@ fn profile_of_a_linear_gradient_starts_at_the_ground() {
     let csv = String::from_utf8_lossy(&output.stdout).into_owned();
     assert!(csv.lines().nth(1).unwrap().starts_with("0,"), "{csv}");
     let bad = soar(&["profile", BASE, "--set", wind, "--altitudes=-5..20:10"]);
-    assert_eq!(bad.status.code(), Some(2), "{}", text(&bad));
+    assert_eq!(bad.status.code(), Some(3), "{}", text(&bad));
     assert!(text(&bad).contains("≥ 0 m"), "{}", text(&bad));
     assert!(!text(&bad).contains("logarithmic"), "{}", text(&bad));
 }
@@ -193,7 +193,7 @@ fn a_misspelt_sweep_parameter_fails_before_any_case_runs() {
         &out,
         "--quiet",
     ]);
-    assert_eq!(output.status.code(), Some(2), "{}", text(&output));
+    assert_eq!(output.status.code(), Some(3), "{}", text(&output));
     assert!(
         text(&output).contains("--param: field `wind.reference.sped_mps`"),
         "{}",
@@ -211,7 +211,7 @@ fn a_misspelt_sweep_parameter_fails_before_any_case_runs() {
         &dir.join("negative").display().to_string(),
         "--quiet",
     ]);
-    assert_eq!(output.status.code(), Some(2), "{}", text(&output));
+    assert_eq!(output.status.code(), Some(3), "{}", text(&output));
     let message = text(&output);
     assert!(
         message.contains("no case of the sweep could be built (2 of 2)"),
@@ -243,7 +243,7 @@ fn merging_different_sweeps_names_what_differs() {
         assert!(output.status.success(), "{}", text(&output));
     }
     let merged = soar(&["merge", &d("a"), &d("b"), "--out", &d("m")]);
-    assert_eq!(merged.status.code(), Some(2), "{}", text(&merged));
+    assert_eq!(merged.status.code(), Some(3), "{}", text(&merged));
     let message = text(&merged);
     // Before: "…/b/sweep.json: field ``: a different sweep from …".
     assert!(!message.contains("field ``"), "{message}");
@@ -397,6 +397,6 @@ fn periodic_closes_a_scheduled_cycle_and_prints_its_overrides() {
     );
 
     let refused = soar(&["periodic", BASE, "--out", dir.to_str().unwrap()]);
-    assert_eq!(refused.status.code(), Some(2), "{}", text(&refused));
+    assert_eq!(refused.status.code(), Some(3), "{}", text(&refused));
     assert!(text(&refused).contains("Scheduled"), "{}", text(&refused));
 }

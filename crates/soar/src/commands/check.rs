@@ -23,7 +23,7 @@ pub(crate) fn command(args: &CheckArgs) -> ExitCode {
         }
     }
     if failed {
-        ExitCode::from(2)
+        ExitCode::from(super::EXIT_CONFIG)
     } else {
         ExitCode::SUCCESS
     }

@@ -349,7 +349,7 @@ impl LiveCycles {
 pub(crate) const PILOT_QUIT: &str = "pilot quit";
 
 /// `soar fly`: choose the input, take the terminal, fly, restore it, write the outputs.
-/// Exit codes as for `soar run`; no input device and no terminal is an input error (2) given at
+/// Exit codes as for `soar run`; no input device and no terminal is an input error (3) given at
 /// once, before anything waits for a key.
 pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
     let Some(pacer) = RealtimePacer::new(args.speed) else {
@@ -357,7 +357,7 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
             "soar: --speed {}: expected a finite number > 0 (times real time)",
             args.speed
         );
-        return ExitCode::from(2);
+        return ExitCode::from(super::EXIT_CONFIG);
     };
     let loaded = match args
         .scenario
@@ -377,7 +377,11 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
             Ok(stream) => Some(stream),
             Err(error) => {
                 eprintln!("soar: {error}");
-                return ExitCode::from(if error.is_input_error() { 2 } else { 1 });
+                return ExitCode::from(if error.is_input_error() {
+                    super::EXIT_CONFIG
+                } else {
+                    super::EXIT_RUNTIME
+                });
             }
         },
     };
@@ -393,7 +397,7 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
              input or output is not a terminal; run `soar fly` in a terminal, or build with \
              `--features gamepad` and connect a joystick"
         );
-        return ExitCode::from(2);
+        return ExitCode::from(super::EXIT_CONFIG);
     }
     let quit = Arc::new(AtomicBool::new(false));
     let session = if has_terminal {
@@ -401,7 +405,7 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
             Ok(session) => Some(session),
             Err(error) => {
                 eprintln!("soar: fly: cannot take over the terminal: {error}");
-                return ExitCode::from(1);
+                return ExitCode::from(super::EXIT_RUNTIME);
             }
         }
     } else {
@@ -417,7 +421,7 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
             Err(error) => {
                 drop(session);
                 eprintln!("soar: fly: cannot read the keyboard: {error}");
-                return ExitCode::from(1);
+                return ExitCode::from(super::EXIT_RUNTIME);
             }
         },
         None => None,
@@ -428,7 +432,7 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
         // Checked above: without a gamepad there is a terminal, and so a keyboard.
         (Err(reason), None) => {
             eprintln!("soar: fly: no input device: {reason}");
-            return ExitCode::from(2);
+            return ExitCode::from(super::EXIT_CONFIG);
         }
     };
     let input = source.describe();
@@ -481,7 +485,7 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
         .unwrap_or_else(|| super::default_out("fly-", &args.scenario.file));
     if let Err(error) = write_flight(&flight, &out_dir) {
         eprintln!("soar: {error}");
-        return ExitCode::from(1);
+        return ExitCode::from(super::EXIT_RUNTIME);
     }
     print_flight(
         args,

@@ -15,7 +15,7 @@ use soar_interchange::avl::{
     AvlStabilityDerivatives, Sourced, convert_to_airframe, default_stall,
 };
 
-/// Runs an import command; exit 2 for bad input (the message names the file, option or field),
+/// Runs an import command; exit 3 for bad input (the message names the file, option or field),
 /// 1 when the output cannot be written.
 pub(crate) fn command(command: ImportCommand) -> ExitCode {
     match command {
@@ -23,11 +23,11 @@ pub(crate) fn command(command: ImportCommand) -> ExitCode {
             Ok(()) => ExitCode::SUCCESS,
             Err(Failure::Input(message)) => {
                 eprintln!("soar: import avl: {message}");
-                ExitCode::from(2)
+                ExitCode::from(super::EXIT_CONFIG)
             }
             Err(Failure::Output(message)) => {
                 eprintln!("soar: import avl: {message}");
-                ExitCode::from(1)
+                ExitCode::from(super::EXIT_RUNTIME)
             }
         },
     }
@@ -36,7 +36,7 @@ pub(crate) fn command(command: ImportCommand) -> ExitCode {
 /// Why an import failed.
 #[derive(Debug)]
 enum Failure {
-    /// Bad input: exit 2.
+    /// Bad input: exit 3.
     Input(String),
     /// The output could not be written: exit 1.
     Output(String),

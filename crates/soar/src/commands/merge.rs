@@ -28,7 +28,7 @@ pub(crate) fn command(args: &MergeArgs) -> ExitCode {
                     report.missing.len(),
                     shown.join(", ")
                 );
-                ExitCode::from(1)
+                ExitCode::from(super::EXIT_RUNTIME)
             }
         }
         Err(error) => exit_for(&error),

@@ -20,7 +20,7 @@ pub(crate) fn command(args: &MinWindArgs) -> ExitCode {
             "soar: --range `{}`: expected LO..HI, e.g. 4..12",
             args.range
         );
-        return ExitCode::from(2);
+        return ExitCode::from(super::EXIT_CONFIG);
     };
     let options = MinWindOptions {
         param: args.param.clone(),

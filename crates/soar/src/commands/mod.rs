@@ -1,9 +1,16 @@
 //! One file per command: each takes its argument struct from [`crate::args`], calls the library
 //! crates and turns their result into output and an exit code.
 //!
-//! Exit codes: 0 for a completed run — including one that ended by a physical event such as
-//! ground contact or stall, which is a result — 2 for invalid input (the message names the file
-//! and field), 1 for anything else (an output that could not be written).
+//! Exit codes ([`EXIT_RUNTIME`], [`EXIT_CONFIG`]; `soar --help` and the README list them): 0 for a
+//! completed run — including one that ended by a physical event such as ground contact or stall,
+//! which is a result — 2 for a command line that clap refuses (an unknown option, a missing or
+//! unparsable argument), 3 for a configuration error (the message names the file and field: a
+//! scenario or airframe file, a `--set` override, a sweep range, a shard, an option's value),
+//! 1 for a failure at run time (an output that could not be written, an incomplete merge, a
+//! solver that did not converge). 3 is permanent — running the same command again fails the
+//! same way — so a cluster can fail the task at once instead of retrying it (a Kubernetes
+//! `podFailurePolicy` rule `onExitCodes: {operator: In, values: [2, 3]}` with `action:
+//! FailIndex`, deploy/README.md).
 
 pub(crate) mod check;
 pub(crate) mod feasibility;
@@ -25,6 +32,25 @@ use soar_scenario::ScenarioError;
 use soar_scenario::observer::{LiveFrame, ObserverAction, RunObserver};
 
 use crate::args::Command;
+
+/// Exit code of a failure at run time: an output that could not be written, an incomplete
+/// merge, a solver that did not converge. Retrying may succeed.
+pub(crate) const EXIT_RUNTIME: u8 = 1;
+
+/// Exit code of a configuration error: the scenario or airframe file, a `--set` override, a
+/// sweep range, a shard or an option's value is wrong. Permanent: a retry fails the same way.
+/// (2 is clap's, for a command line it cannot parse.)
+pub(crate) const EXIT_CONFIG: u8 = 3;
+
+/// The `--help` paragraph on exit codes.
+pub(crate) const EXIT_CODES_HELP: &str = "\
+Exit codes:
+  0  completed (a run that ended by ground contact or stall is a result, not a failure)
+  1  failure at run time: an output could not be written, a merge is incomplete, a solver did
+     not converge (a retry may succeed)
+  2  the command line cannot be parsed (clap: unknown option, missing or malformed argument)
+  3  configuration error: a scenario or airframe file, a --set override, a sweep range, a shard
+     or an option's value is wrong (permanent: a retry fails the same way)";
 
 /// Runs one command.
 pub(crate) fn dispatch(command: Command) -> ExitCode {
@@ -53,10 +79,10 @@ pub(crate) fn default_out(prefix: &str, file: &Path) -> PathBuf {
     PathBuf::from("out").join(format!("{prefix}{stem}"))
 }
 
-/// Prints an input error with its causes; exit code 2.
+/// Prints an input error with its causes; [`EXIT_CONFIG`].
 pub(crate) fn input_error(error: &ScenarioError) -> ExitCode {
     eprint!("{}", error_report(error));
-    ExitCode::from(2)
+    ExitCode::from(EXIT_CONFIG)
 }
 
 /// `soar: MESSAGE` and a `caused by:` line for each cause whose text is not already contained in
@@ -77,20 +103,20 @@ pub(crate) fn error_report(error: &dyn std::error::Error) -> String {
     report
 }
 
-/// Prints an error; exit code 2 for the user's input, 1 for the environment's.
+/// Prints an error; [`EXIT_CONFIG`] for the user's input, [`EXIT_RUNTIME`] for the environment's.
 pub(crate) fn exit_for(error: &ScenarioError) -> ExitCode {
     if error.is_input_error() {
         input_error(error)
     } else {
         eprintln!("soar: {error}");
-        ExitCode::from(1)
+        ExitCode::from(EXIT_RUNTIME)
     }
 }
 
-/// Prints an output error; exit code 1.
+/// Prints an output error; [`EXIT_RUNTIME`].
 pub(crate) fn output_error(error: &impl std::fmt::Display) -> ExitCode {
     eprintln!("soar: {error}");
-    ExitCode::from(1)
+    ExitCode::from(EXIT_RUNTIME)
 }
 
 /// Writes `csv` to `out`, or to standard output when no file is given.

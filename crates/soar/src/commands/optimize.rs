@@ -3,7 +3,7 @@
 //! `--param`, a family of optima as family.csv and family.png.
 //!
 //! Exit codes: 0 for a verified optimum (every member of a family); 1 for a solve that did not
-//! converge (its last iterate is written and says so) or an output that cannot be written; 2 for
+//! converge (its last iterate is written and says so) or an output that cannot be written; 3 for
 //! invalid input, including an infeasible problem (the message names the binding constraint).
 
 use std::path::Path;
@@ -60,14 +60,14 @@ pub(crate) fn command(args: &OptimizeArgs) -> ExitCode {
             eprintln!(
                 "soar: optimize: the optimum did not pass its verification; see optimal.json"
             );
-            ExitCode::from(1)
+            ExitCode::from(super::EXIT_RUNTIME)
         }
         Some(reason) => {
             eprintln!(
                 "soar: optimize: not converged ({reason}); the last iterate is in {}",
                 out.display()
             );
-            ExitCode::from(1)
+            ExitCode::from(super::EXIT_RUNTIME)
         }
     }
 }
@@ -77,7 +77,11 @@ fn optimize_error(error: &OptimizeError) -> ExitCode {
         OptimizeError::Scenario(e) => exit_for(e),
         other => {
             eprintln!("soar: optimize: {other}");
-            ExitCode::from(if other.is_input_error() { 2 } else { 1 })
+            ExitCode::from(if other.is_input_error() {
+                super::EXIT_CONFIG
+            } else {
+                super::EXIT_RUNTIME
+            })
         }
     }
 }
@@ -217,9 +221,9 @@ fn family_command(
             .err()
             .is_some_and(OptimizeError::is_input_error)
     }) {
-        ExitCode::from(2)
+        ExitCode::from(super::EXIT_CONFIG)
     } else {
-        ExitCode::from(1)
+        ExitCode::from(super::EXIT_RUNTIME)
     }
 }
 

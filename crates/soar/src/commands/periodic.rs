@@ -15,7 +15,7 @@ pub(crate) fn command(args: &PeriodicArgs) -> ExitCode {
             "soar: --tolerance {}: expected a number > 0",
             args.tolerance
         );
-        return ExitCode::from(2);
+        return ExitCode::from(super::EXIT_CONFIG);
     }
     let loaded = match args.scenario.load() {
         Ok(loaded) => loaded,
@@ -77,7 +77,7 @@ pub(crate) fn command(args: &PeriodicArgs) -> ExitCode {
     if let Some(reason) = &cycle.not_closed_reason {
         println!("outputs:   {}", out.join("periodic.json").display());
         eprintln!("soar: {}: not a closed cycle: {reason}", file.display());
-        return ExitCode::from(2);
+        return ExitCode::from(super::EXIT_CONFIG);
     }
     let sets: Vec<String> = cycle
         .overrides()

@@ -20,7 +20,7 @@ pub(crate) fn command(args: &RunArgs) -> ExitCode {
         eprintln!(
             "soar: --speed paces a run to the wall clock: it needs --realtime or --flightgear"
         );
-        return ExitCode::from(2);
+        return ExitCode::from(super::EXIT_CONFIG);
     }
     let mut pacer = match realtime.then(|| args.speed.unwrap_or(1.0)) {
         None => None,
@@ -28,7 +28,7 @@ pub(crate) fn command(args: &RunArgs) -> ExitCode {
             Some(pacer) => Some(pacer),
             None => {
                 eprintln!("soar: --speed {speed}: expected a finite number > 0");
-                return ExitCode::from(2);
+                return ExitCode::from(super::EXIT_CONFIG);
             }
         },
     };
@@ -47,7 +47,11 @@ pub(crate) fn command(args: &RunArgs) -> ExitCode {
                 Ok(stream) => Some(stream),
                 Err(error) => {
                     eprintln!("soar: {error}");
-                    return ExitCode::from(if error.is_input_error() { 2 } else { 1 });
+                    return ExitCode::from(if error.is_input_error() {
+                        super::EXIT_CONFIG
+                    } else {
+                        super::EXIT_RUNTIME
+                    });
                 }
             }
         }

@@ -4,10 +4,12 @@
 use std::io::IsTerminal as _;
 use std::process::ExitCode;
 
+use soar_research::cluster::{ArraySource, shard_from_environment};
 use soar_research::sweep::{ParamRange, Shard, SweepOptions, SweepPlan};
+use soar_scenario::ScenarioError;
 
 use super::{default_out, exit_for, input_error};
-use crate::args::SweepArgs;
+use crate::args::{ShardArg, SweepArgs};
 
 pub(crate) fn command(args: &SweepArgs) -> ExitCode {
     let plan = args
@@ -16,13 +18,23 @@ pub(crate) fn command(args: &SweepArgs) -> ExitCode {
         .map(|p| p.parse::<ParamRange>())
         .collect::<Result<Vec<_>, _>>()
         .and_then(SweepPlan::new);
-    let (plan, shard) = match plan.and_then(|plan| Ok((plan, Shard::new(args.shard, args.of)?))) {
+    let (plan, (shard, source)) = match plan.and_then(|plan| Ok((plan, shard(args)?))) {
         Ok(v) => v,
         Err(error) => return input_error(&error),
     };
+    if let Some(source) = source
+        && !args.quiet
+    {
+        println!(
+            "shard:     {} of {} from the {}",
+            shard.index,
+            shard.count,
+            source.describe()
+        );
+    }
     if args.jobs == Some(0) {
         eprintln!("soar: --jobs: expected ≥ 1");
-        return ExitCode::from(2);
+        return ExitCode::from(super::EXIT_CONFIG);
     }
     let out = args
         .out
@@ -68,7 +80,7 @@ pub(crate) fn command(args: &SweepArgs) -> ExitCode {
                         "soar: no case of the sweep could be built ({} of {}); the first, case {case}: {message}",
                         report.failed, report.ran
                     );
-                    ExitCode::from(2)
+                    ExitCode::from(super::EXIT_CONFIG)
                 }
                 Some((case, message)) => {
                     eprintln!(
@@ -81,6 +93,28 @@ pub(crate) fn command(args: &SweepArgs) -> ExitCode {
             }
         }
         Err(error) => exit_for(&error),
+    }
+}
+
+/// The shard to run, and the scheduler whose environment gave it (`--shard auto`).
+fn shard(args: &SweepArgs) -> Result<(Shard, Option<ArraySource>), ScenarioError> {
+    match (args.shard, args.of) {
+        (None, None) => Ok((Shard::default(), None)),
+        (None, Some(of)) => Err(ScenarioError::invalid(
+            "--of",
+            "",
+            format!("--of {of} without --shard: give --shard I (0 ≤ I < {of}) or --shard auto"),
+        )),
+        (Some(ShardArg::Index(index)), None) => Err(ScenarioError::invalid(
+            "--shard",
+            "",
+            format!("--shard {index} without --of N: give the number of shards"),
+        )),
+        (Some(ShardArg::Index(index)), Some(of)) => Ok((Shard::new(index, of)?, None)),
+        (Some(ShardArg::Auto), of) => {
+            let (shard, source) = shard_from_environment(|name| std::env::var(name).ok(), of)?;
+            Ok((shard, Some(source)))
+        }
     }
 }
 

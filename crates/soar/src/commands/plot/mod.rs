@@ -507,7 +507,7 @@ pub(crate) fn command(args: &crate::args::PlotArgs) -> std::process::ExitCode {
         }
         Err(message) => {
             eprintln!("soar: plot: {message}");
-            std::process::ExitCode::from(1)
+            std::process::ExitCode::from(super::EXIT_RUNTIME)
         }
     }
 }
