@@ -1,7 +1,8 @@
 //! `cargo xtask`: project chores.
 //!
 //! - `cargo xtask ci` runs exactly the checks `.ci/run` runs, in the same order (a test below keeps
-//!   the two lists identical).
+//!   the two lists identical), among them `deploy/slurm/ci-test.sh`, the SLURM scripts on a real
+//!   single-node cluster.
 //! - `cargo xtask validate` regenerates the validation report `docs/validation.md`, its figures
 //!   and `docs/validation/results.json`; `--check` recomputes the deterministic numbers and fails
 //!   on drift from the committed ones (run by `.ci/run`).
@@ -33,6 +34,9 @@ const CI_COMMANDS: &[&[&str]] = &[
         "warnings",
     ],
     &["cargo", "test", "--workspace"],
+    // The shipped SLURM scripts on a single-node cluster it starts and stops (installs Debian's
+    // slurm-wlm and munge when missing; root). Not a cargo test: those pass without services.
+    &["bash", "deploy/slurm/ci-test.sh"],
     &["cargo", "xtask", "validate", "--check"],
 ];
 
@@ -113,7 +117,7 @@ mod tests {
         let script_commands: Vec<String> = script
             .lines()
             .map(str::trim)
-            .filter(|line| line.starts_with("cargo "))
+            .filter(|line| line.starts_with("cargo ") || line.starts_with("bash "))
             .map(str::to_owned)
             .collect();
         let expected: Vec<String> = CI_COMMANDS.iter().map(|c| c.join(" ")).collect();
