@@ -13,7 +13,16 @@
 //! **Resume.** Every finished case is written at once, atomically, as `cases/<k>.csv` (header and one
 //! row). A sweep started again in the same folder with the same manifest (`sweep.json`: scenario
 //! text hash, parameters, case count) skips the cases that have a file and runs only the rest.
-//! `results.csv` is assembled from the case files, in case order, whenever a sweep or merge ends.
+//! `results.csv` is assembled, in case order, from the rows of the cases run now (kept in memory)
+//! and the case files already in the folder, whenever a sweep or merge ends.
+//!
+//! **Writes are atomic, not synced.** Each file is written to a temporary name and renamed over
+//! the final one, so a process that is killed (a preempted array task) never leaves a partial
+//! file; but it is not `fsync`ed. Every file of a sweep folder can be computed again, and one that
+//! a machine crash truncates is refused on resume (a case file must be the header, one row and a
+//! final newline), so the case simply runs again. An `fsync` per case cost 1 to 13 ms on this
+//! project's machine, a tenth of a short case, and it did not overlap between the worker threads:
+//! it was the serial part that held two jobs to 1.8 times one.
 //!
 //! Rows hold the parameter values and the summary's figures, but not the wall time, so a sweep's
 //! rows are reproducible byte for byte and a merged sweep equals the unsharded one.
@@ -27,7 +36,7 @@ use std::sync::{Mutex, PoisonError};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use soar_scenario::output::{csv_number, write_atomic};
+use soar_scenario::output::csv_number;
 use soar_scenario::overrides::{Override, ron_float};
 use soar_scenario::summary::RunSummary;
 use soar_scenario::{RunOptions, ScenarioError, load_scenario_str, run};
@@ -444,12 +453,45 @@ fn read_manifest(dir: &Path) -> Result<Option<SweepManifest>, ScenarioError> {
     }
 }
 
-/// A finished case's row, if its file exists and has the expected header.
+/// A finished case's row, if its file exists and is whole: the expected header, one row and the
+/// final newline (a file cut short by a crash is not a finished case).
 fn finished_row(dir: &Path, k: usize, header: &str) -> Option<String> {
     let text = std::fs::read_to_string(case_file(dir, k)).ok()?;
     let (file_header, row) = text.split_once('\n')?;
-    let row = row.trim_end_matches('\n');
+    let row = row.strip_suffix('\n')?;
     (file_header == header && !row.is_empty() && !row.contains('\n')).then(|| row.to_owned())
+}
+
+/// Writes `contents` to `path` atomically (a temporary file in the same folder, renamed over
+/// `path`), without `fsync`: see the module docs. The folder must exist.
+fn write_replacing(path: &Path, contents: &[u8]) -> Result<(), ScenarioError> {
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".to_owned());
+    let temporary = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result =
+        std::fs::write(&temporary, contents).and_then(|()| std::fs::rename(&temporary, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result.map_err(|source| io_error(path, source))
+}
+
+/// Creates `dir/cases/` (and `dir`).
+fn create_cases_dir(dir: &Path) -> Result<(), ScenarioError> {
+    let cases = dir.join("cases");
+    std::fs::create_dir_all(&cases).map_err(|source| io_error(&cases, source))
+}
+
+/// Writes case `k`'s file.
+fn write_case(dir: &Path, k: usize, header: &str, row: &str) -> Result<(), ScenarioError> {
+    let mut text = String::with_capacity(header.len() + row.len() + 2);
+    text.push_str(header);
+    text.push('\n');
+    text.push_str(row);
+    text.push('\n');
+    write_replacing(&case_file(dir, k), text.as_bytes())
 }
 
 /// Runs the cases of `plan` that `options.shard` owns and that `out` does not already hold, in
@@ -491,18 +533,25 @@ pub fn sweep(
         ));
     }
     let json = serde_json::to_string_pretty(&manifest).expect("manifest is plain data");
-    write_atomic(&out.join("sweep.json"), json.as_bytes())?;
+    create_cases_dir(out)?;
+    write_replacing(&out.join("sweep.json"), json.as_bytes())?;
 
     let header = plan.header();
     let owned: Vec<usize> = (0..plan.case_count)
         .filter(|&k| options.shard.owns(k))
         .collect();
-    let todo: Vec<usize> = owned
-        .iter()
-        .copied()
-        .filter(|&k| finished_row(out, k, &header).is_none())
-        .collect();
-    let resumed = owned.len() - todo.len();
+    // The rows of finished cases, read once: they are not run again, and results.csv takes them.
+    let mut rows: BTreeMap<usize, String> = BTreeMap::new();
+    let mut todo: Vec<usize> = Vec::new();
+    for &k in &owned {
+        match finished_row(out, k, &header) {
+            Some(row) => {
+                rows.insert(k, row);
+            }
+            None => todo.push(k),
+        }
+    }
+    let resumed = rows.len();
     let run_options = RunOptions {
         duration_s: options.duration_s,
     };
@@ -510,7 +559,7 @@ pub fn sweep(
     let failed = AtomicUsize::new(0);
     let first_error: Mutex<Option<(usize, String)>> = Mutex::new(None);
     let total = owned.len();
-    let run_case = |k: usize| -> Result<(), ScenarioError> {
+    let run_case = |k: usize| -> Result<(usize, String), ScenarioError> {
         let result = load_scenario_str(&text, scenario_path, &plan.case_overrides(k))
             .and_then(|loaded| run(&loaded, &run_options))
             .map(|r| r.summary)
@@ -523,16 +572,21 @@ pub fn sweep(
             }
         }
         let row = case_row(plan, k, &result);
-        write_atomic(&case_file(out, k), format!("{header}\n{row}\n").as_bytes())?;
+        write_case(out, k, &header, &row)?;
         progress(done.fetch_add(1, Ordering::Relaxed) + 1, total);
-        Ok(())
+        Ok((k, row))
     };
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(options.jobs.unwrap_or(0))
         .build()
         .map_err(|e| ScenarioError::invalid("--jobs", "", e.to_string()))?;
-    pool.install(|| todo.par_iter().try_for_each(|&k| run_case(k)))?;
-    let results = assemble(out, plan)?;
+    let ran: Vec<(usize, String)> = pool.install(|| {
+        todo.par_iter()
+            .map(|&k| run_case(k))
+            .collect::<Result<Vec<_>, _>>()
+    })?;
+    rows.extend(ran);
+    let (results, _) = assemble(out, plan, rows)?;
     Ok(SweepReport {
         case_count: plan.case_count,
         owned: total,
@@ -579,19 +633,50 @@ pub fn case_row(plan: &SweepPlan, k: usize, result: &Result<RunSummary, String>)
     row
 }
 
-/// Writes `results.csv` from the case files in `dir`, in case order; returns its path.
-fn assemble(dir: &Path, plan: &SweepPlan) -> Result<PathBuf, ScenarioError> {
+/// The case numbers of the files in `dir/cases/` (any order; unreadable folder: none).
+fn case_files(dir: &Path) -> Vec<usize> {
+    let Ok(entries) = std::fs::read_dir(dir.join("cases")) else {
+        return Vec::new();
+    };
+    entries
+        .filter_map(Result::ok)
+        .filter_map(|entry| {
+            let name = entry.file_name();
+            let stem = name.to_str()?.strip_suffix(".csv")?;
+            (stem.len() >= 8 && stem.bytes().all(|b| b.is_ascii_digit()))
+                .then(|| stem.parse().ok())
+                .flatten()
+        })
+        .collect()
+}
+
+/// Writes `results.csv` in `dir`, in case order: `rows` (cases known in memory) and the rows of
+/// any other whole case files of the sweep in `dir/cases/` (a folder that also holds other
+/// shards' cases). Returns its path and every row it holds.
+fn assemble(
+    dir: &Path,
+    plan: &SweepPlan,
+    mut rows: BTreeMap<usize, String>,
+) -> Result<(PathBuf, BTreeMap<usize, String>), ScenarioError> {
     let header = plan.header();
-    let mut csv = format!("{header}\n");
-    for k in 0..plan.case_count {
-        if let Some(row) = finished_row(dir, k, &header) {
-            csv.push_str(&row);
-            csv.push('\n');
+    for k in case_files(dir) {
+        if k < plan.case_count
+            && !rows.contains_key(&k)
+            && let Some(row) = finished_row(dir, k, &header)
+        {
+            rows.insert(k, row);
         }
     }
+    let mut csv = String::with_capacity((header.len() + 1) * (rows.len() + 1));
+    csv.push_str(&header);
+    csv.push('\n');
+    for row in rows.values() {
+        csv.push_str(row);
+        csv.push('\n');
+    }
     let path = dir.join("results.csv");
-    write_atomic(&path, csv.as_bytes())?;
-    Ok(path)
+    write_replacing(&path, csv.as_bytes())?;
+    Ok((path, rows))
 }
 
 /// What [`merge`] produced.
@@ -643,8 +728,9 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, ScenarioErro
             ));
         }
         let header = this.plan.header();
-        for k in 0..this.plan.case_count {
-            if let std::collections::btree_map::Entry::Vacant(slot) = rows.entry(k)
+        for k in case_files(dir) {
+            if k < this.plan.case_count
+                && let std::collections::btree_map::Entry::Vacant(slot) = rows.entry(k)
                 && let Some(row) = finished_row(dir, k, &header)
             {
                 slot.insert(row);
@@ -667,14 +753,15 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, ScenarioErro
             format!("the output folder holds a different sweep ({difference})"),
         ));
     }
+    create_cases_dir(out)?;
     for (k, row) in &rows {
-        write_atomic(&case_file(out, *k), format!("{header}\n{row}\n").as_bytes())?;
+        write_case(out, *k, &header, row)?;
     }
     let json = serde_json::to_string_pretty(&merged).expect("manifest is plain data");
-    write_atomic(&out.join("sweep.json"), json.as_bytes())?;
-    let results = assemble(out, &merged.plan)?;
+    write_replacing(&out.join("sweep.json"), json.as_bytes())?;
+    let (results, all) = assemble(out, &merged.plan, rows)?;
     let missing = (0..merged.plan.case_count)
-        .filter(|k| finished_row(out, *k, &header).is_none())
+        .filter(|k| !all.contains_key(k))
         .collect::<Vec<_>>();
     Ok(MergeReport {
         case_count: merged.plan.case_count,
@@ -727,6 +814,32 @@ mod tests {
         assert!(Shard::new(0, 0).is_err());
         assert!(SweepPlan::new(vec![range("a=1..2:1"), range("a=1..2:1")]).is_err());
         assert!(SweepPlan::new(vec![]).is_err());
+    }
+
+    /// A case file cut short (by a crash before its data reached the disk: the files are renamed
+    /// into place but not synced) is not a finished case, and a folder's other case files are
+    /// found by listing it.
+    #[test]
+    fn only_whole_case_files_count_as_finished() {
+        let dir = std::env::temp_dir().join(format!("soar-sweep-unit-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        create_cases_dir(&dir).unwrap();
+        write_case(&dir, 3, "case,a", "3,1").unwrap();
+        assert_eq!(finished_row(&dir, 3, "case,a").as_deref(), Some("3,1"));
+        assert_eq!(
+            finished_row(&dir, 3, "case,b"),
+            None,
+            "another sweep's header"
+        );
+        for torn in ["", "case,a", "case,a\n", "case,a\n3,1"] {
+            std::fs::write(case_file(&dir, 4), torn).unwrap();
+            assert_eq!(finished_row(&dir, 4, "case,a"), None, "{torn:?}");
+        }
+        std::fs::write(dir.join("cases").join("notes.txt"), "").unwrap();
+        let mut found = case_files(&dir);
+        found.sort_unstable();
+        assert_eq!(found, vec![3, 4]);
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]
