@@ -10,7 +10,7 @@
 #   4. stops the three daemons by their pids and removes the folder, also when a step fails.
 #
 # .ci/run calls it after `cargo test --workspace` (whose soar binary it uses; SOAR=path to choose
-# another). It is not a cargo test: `cargo test --workspace` must pass on a machine without
+# another; SOAR_SLURM_TIMEOUT_S bounds the wait for the merge, default 300 s). It is not a cargo test: `cargo test --workspace` must pass on a machine without
 # services. Nothing is written outside the temporary folder but the packages.
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)
@@ -51,6 +51,12 @@ chmod 700 "$work"
 pids=()
 cleanup() {
   local status=$?
+  # Jobs still running after a failure: cancelled through this cluster's controller first, so
+  # that no job step outlives its slurmd.
+  if [[ $status -ne 0 && ${#pids[@]} -eq 3 ]]; then
+    timeout 10 scancel --full --user="$(id -un)" 2>/dev/null || true
+    sleep 1
+  fi
   for pid in "${pids[@]}"; do
     kill "$pid" 2>/dev/null || true
   done
@@ -146,7 +152,8 @@ merge=$(sed -E 's/.*merge job ([0-9]+).*/\1/' <<<"$submitted")
 "$soar" sweep "$scenario" $(printf -- '--param %s ' $params) $args --quiet --out "$work/whole"
 
 job_state() { scontrol show job "$1" -o 2>/dev/null | sed -nE 's/.*JobState=([A-Z_]+).*/\1/p'; }
-deadline=$((SECONDS + 300))
+timeout_s=${SOAR_SLURM_TIMEOUT_S:-300}
+deadline=$((SECONDS + timeout_s))
 while :; do
   state=$(job_state "$merge")
   case $state in
@@ -160,7 +167,7 @@ while :; do
   esac
   if ((SECONDS > deadline)); then
     squeue >&2
-    say "the merge job $merge did not end within 300 s" >&2
+    say "the merge job $merge did not end within $timeout_s s" >&2
     exit 1
   fi
   sleep 1
