@@ -23,7 +23,7 @@ use std::fmt::Write as _;
 use serde::Serialize;
 
 use crate::profile::sample;
-use soar_scenario::output::csv_number;
+use soar_scenario::output::CsvNumber;
 use soar_scenario::{LoadedScenario, ScenarioError};
 
 /// Default climb angle γ, degrees (assumed: 30°, a moderate windward climb; the talk's test
@@ -140,13 +140,13 @@ pub fn feasibility_csv(rows: &[FeasibilityRow]) -> String {
         let _ = writeln!(
             csv,
             "{},{},{},{},{},{},{},{}",
-            csv_number(r.altitude_m),
-            csv_number(r.gradient_per_s),
-            csv_number(r.airspeed_mps),
-            csv_number(r.lift_to_drag),
-            csv_number(r.climb_rad.to_degrees()),
-            csv_number(r.feasibility),
-            csv_number(r.gradient_required_per_s),
+            CsvNumber(r.altitude_m),
+            CsvNumber(r.gradient_per_s),
+            CsvNumber(r.airspeed_mps),
+            CsvNumber(r.lift_to_drag),
+            CsvNumber(r.climb_rad.to_degrees()),
+            CsvNumber(r.feasibility),
+            CsvNumber(r.gradient_required_per_s),
             r.feasible
         );
     }

@@ -17,6 +17,7 @@
 //!   period — and `replay/` (its summary.json and trajectory.csv), so `soar run optimal.ron`
 //!   reproduces the optimum and `soar plot DIR/replay` draws it.
 
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
@@ -466,7 +467,7 @@ pub const OPTIMAL_CSV_HEADER: &str = "t_s,north_m,east_m,altitude_m,airspeed_mps
 flight_path_deg,heading_deg,lift_coefficient,bank_deg,load_factor,energy_air_j";
 
 /// `optimal.csv`: the time history at the collocation points, numbers written as in
-/// trajectory.csv (`soar_scenario::output::csv_number`).
+/// trajectory.csv (`soar_scenario::output::CsvNumber`).
 pub fn optimal_csv(solution: &Solution) -> String {
     let mut out = String::from(OPTIMAL_CSV_HEADER);
     out.push('\n');
@@ -485,11 +486,14 @@ pub fn optimal_csv(solution: &Solution) -> String {
             s.load_factor,
             s.energy_air_j,
         ];
-        let cells: Vec<String> = row
-            .iter()
-            .map(|v| soar_scenario::output::csv_number(*v))
-            .collect();
-        out.push_str(&cells.join(","));
+        for (i, value) in row.into_iter().enumerate() {
+            let separator = if i == 0 { "" } else { "," };
+            let _ = write!(
+                out,
+                "{separator}{}",
+                soar_scenario::output::CsvNumber(value)
+            );
+        }
         out.push('\n');
     }
     out

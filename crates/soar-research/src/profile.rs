@@ -17,7 +17,7 @@ use serde::Serialize;
 use soar_atmosphere::{Atmosphere, WindField};
 
 use crate::sweep::ParamRange;
-use soar_scenario::output::csv_number;
+use soar_scenario::output::CsvNumber;
 use soar_scenario::{LoadedScenario, ScenarioError};
 
 /// The air at one height.
@@ -116,17 +116,17 @@ pub fn profile_csv(rows: &[ProfileRow]) -> String {
         let _ = writeln!(
             csv,
             "{},{},{},{},{},{},{},{},{},{},{}",
-            csv_number(r.altitude_m),
-            csv_number(r.temperature_k),
-            csv_number(r.pressure_pa),
-            csv_number(r.density_kg_m3),
-            csv_number(r.wind_ned_mps[0]),
-            csv_number(r.wind_ned_mps[1]),
-            csv_number(r.wind_ned_mps[2]),
-            csv_number(r.wind_speed_mps),
-            csv_number(r.wind_from_deg),
-            csv_number(r.gradient_per_s),
-            csv_number(r.shear_per_s)
+            CsvNumber(r.altitude_m),
+            CsvNumber(r.temperature_k),
+            CsvNumber(r.pressure_pa),
+            CsvNumber(r.density_kg_m3),
+            CsvNumber(r.wind_ned_mps[0]),
+            CsvNumber(r.wind_ned_mps[1]),
+            CsvNumber(r.wind_ned_mps[2]),
+            CsvNumber(r.wind_speed_mps),
+            CsvNumber(r.wind_from_deg),
+            CsvNumber(r.gradient_per_s),
+            CsvNumber(r.shear_per_s)
         );
     }
     csv

@@ -24,7 +24,7 @@ pub use pipeline::{
 pub use schema::Scenario;
 pub use summary::{EndReason, RunSummary};
 
-use crate::output::{TrajectorySample, trajectory_csv, write_atomic};
+use crate::output::{TrajectorySample, write_atomic, write_atomic_with, write_trajectory_csv};
 use crate::overrides::{Override, apply_overrides};
 
 /// A scenario read from its file, with its airframe resolved and loaded.
@@ -259,9 +259,8 @@ pub fn write_outputs(result: &RunResult, dir: &Path) -> Result<(), ScenarioError
     })?;
     let json = serde_json::to_string_pretty(&result.summary).expect("summary is plain data");
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
-    write_atomic(
-        &dir.join("trajectory.csv"),
-        trajectory_csv(&result.trajectory).as_bytes(),
-    )?;
+    write_atomic_with(&dir.join("trajectory.csv"), |file| {
+        write_trajectory_csv(file, &result.trajectory)
+    })?;
     Ok(())
 }

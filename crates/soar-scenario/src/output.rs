@@ -3,8 +3,7 @@
 //! Every output file is written to a temporary file in the same directory and then renamed over
 //! the target, so an interrupted run never leaves a truncated file that looks complete.
 
-use std::fmt::Write as _;
-use std::io::Write as _;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// An output file could not be written.
@@ -20,28 +19,7 @@ pub struct OutputError {
 
 /// Writes `contents` to `path` atomically: a temporary sibling file, flushed to disk, then renamed.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), OutputError> {
-    let error = |source| OutputError {
-        path: path.to_path_buf(),
-        source,
-    };
-    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent).map_err(error)?;
-    }
-    let file_name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "output".to_owned());
-    let temporary = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
-    let result = (|| {
-        let mut file = std::fs::File::create(&temporary)?;
-        file.write_all(contents)?;
-        file.sync_all()?;
-        std::fs::rename(&temporary, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&temporary);
-    }
-    result.map_err(error)
+    write_atomic_with(path, |file| file.write_all(contents))
 }
 
 /// One row of `trajectory.csv`. Units are in the field names; angles in the file are degrees.
@@ -113,11 +91,22 @@ pub struct TrajectorySample {
 /// The header of `trajectory.csv`; each column name carries its unit.
 pub const TRAJECTORY_HEADER: &str = "t_s,north_m,east_m,altitude_m,vn_mps,ve_mps,vd_mps,airspeed_mps,groundspeed_mps,alpha_deg,beta_deg,roll_deg,pitch_deg,heading_deg,p_dps,q_dps,r_dps,wind_n_mps,wind_e_mps,wind_d_mps,energy_air_j,energy_inertial_j,load_factor,lift_coefficient,bank_deg,elevator_deg,aileron_deg,rudder_deg,throttle,phase";
 
-/// Formats samples as CSV text with [`TRAJECTORY_HEADER`].
+/// Formats samples as CSV text with [`TRAJECTORY_HEADER`] (the text [`write_trajectory_csv`]
+/// writes).
 pub fn trajectory_csv(samples: &[TrajectorySample]) -> String {
-    let mut out = String::with_capacity(64 + samples.len() * 300);
-    out.push_str(TRAJECTORY_HEADER);
-    out.push('\n');
+    let mut out = Vec::with_capacity(TRAJECTORY_HEADER.len() + 1 + samples.len() * 300);
+    write_trajectory_csv(&mut out, samples).expect("writing to a Vec<u8> cannot fail");
+    String::from_utf8(out).expect("the CSV is ASCII numbers and a UTF-8 phase")
+}
+
+/// Writes samples as CSV with [`TRAJECTORY_HEADER`] straight into `out`, one number at a time
+/// through [`CsvNumber`]: no allocation per row or value. Give it a buffered writer.
+pub fn write_trajectory_csv<W: Write>(
+    out: &mut W,
+    samples: &[TrajectorySample],
+) -> std::io::Result<()> {
+    out.write_all(TRAJECTORY_HEADER.as_bytes())?;
+    out.write_all(b"\n")?;
     for s in samples {
         let numbers = [
             s.t_s,
@@ -151,12 +140,61 @@ pub fn trajectory_csv(samples: &[TrajectorySample]) -> String {
             s.throttle,
         ];
         for value in numbers {
-            let _ = write!(out, "{},", csv_number(value));
+            CsvNumber(value).write_to(out)?;
+            out.write_all(b",")?;
         }
-        out.push_str(&s.phase.replace([',', '\n'], " "));
-        out.push('\n');
+        // The phase is the last column: a comma or line break in it would split the row.
+        for chunk in s
+            .phase
+            .as_bytes()
+            .split_inclusive(|b| matches!(b, b',' | b'\n'))
+        {
+            match chunk.split_last() {
+                Some((b',' | b'\n', head)) => {
+                    out.write_all(head)?;
+                    out.write_all(b" ")?;
+                }
+                _ => out.write_all(chunk)?,
+            }
+        }
+        out.write_all(b"\n")?;
     }
-    out
+    Ok(())
+}
+
+/// Writes a file atomically like [`write_atomic`], its contents produced by `write` into a
+/// buffered writer over the temporary file (nothing is held in memory but the buffer).
+pub fn write_atomic_with(
+    path: &Path,
+    write: impl FnOnce(&mut std::io::BufWriter<std::fs::File>) -> std::io::Result<()>,
+) -> Result<(), OutputError> {
+    let error = |source| OutputError {
+        path: path.to_path_buf(),
+        source,
+    };
+    if let Some(parent) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent).map_err(error)?;
+    }
+    let file_name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "output".to_owned());
+    let temporary = path.with_file_name(format!(".{file_name}.{}.tmp", std::process::id()));
+    let result = (|| {
+        // 64 KiB: a few dozen rows of trajectory.csv per system call.
+        let mut file =
+            std::io::BufWriter::with_capacity(1 << 16, std::fs::File::create(&temporary)?);
+        write(&mut file)?;
+        let file = file
+            .into_inner()
+            .map_err(std::io::IntoInnerError::into_error)?;
+        file.sync_all()?;
+        std::fs::rename(&temporary, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&temporary);
+    }
+    result.map_err(error)
 }
 
 /// Decimals kept in soar's CSV outputs, in each column's own unit (assumed: 1 µm, 1 µm/s, 1 µJ,
@@ -164,28 +202,144 @@ pub fn trajectory_csv(samples: &[TrajectorySample]) -> String {
 /// round-off noise of a computed zero, such as the −6e-16 m/s north wind of a wind from 90°).
 pub const CSV_DECIMALS: i32 = 6;
 
+/// Ten to the [`CSV_DECIMALS`].
+const CSV_SCALE: f64 = 1.0e6;
+
 /// Magnitude above which a value is written unrounded: from 2^53·10^-6 ≈ 9e9 on, ten to the
 /// sixth times the value is no longer an exact integer, and an f64 there has no sixth decimal.
 const CSV_ROUNDING_LIMIT: f64 = 9.0e9;
+
+/// Magnitude below which the rounded value is written from its integer count of millionths:
+/// below 2^33 the spacing of f64s (at most 2^-20 ≈ 9.5e-7) is finer than 10^-6, so the decimal
+/// n·10^-6 (trailing zeros dropped) is the only shortest text that reads back as the f64 nearest
+/// to it, the text `Display` writes. Above, `Display` itself writes it.
+const CSV_INTEGER_PATH_LIMIT: f64 = 8_589_934_592.0;
 
 /// The number as soar's CSV outputs write it: rounded to [`CSV_DECIMALS`] decimals, then the
 /// shortest text that reads back as exactly that rounded value (`"0.333333"`, `"76.2"`, `"0"`;
 /// never `"-0"` nor round-off noise such as `"-0.0000000000000002328…"`). A reader parsing the
 /// cell gets the number the file states, bit for bit. Non-finite values are written `NaN`, `inf`
-/// and `-inf`.
+/// and `-inf`. Allocates the returned String; [`CsvNumber`] writes the same text without.
 pub fn csv_number(value: f64) -> String {
-    let scale = 10f64.powi(CSV_DECIMALS);
-    let rounded = if value.abs() < CSV_ROUNDING_LIMIT {
-        (value * scale).round() / scale
-    } else {
-        value
-    };
-    if rounded == 0.0 {
-        // Also −0.0: the sign of a rounded-away value says nothing.
-        return "0".to_owned();
+    CsvNumber(value).to_string()
+}
+
+/// A number formatted as [`csv_number`] does, without allocating: `write!(out, "{}",
+/// CsvNumber(x))`, or [`CsvNumber::write_to`] for a byte writer.
+///
+/// Below 2^33 in magnitude the text is built from the integer number of millionths in a stack
+/// buffer (a division per two digits); larger and non-finite values go through `f64`'s `Display`
+/// (Rust's shortest round-trip formatter).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CsvNumber(pub f64);
+
+/// The text of a [`CsvNumber`]: `buffer[start..end]`, or a value for `Display` to write.
+enum CsvText {
+    Digits {
+        buffer: [u8; 24],
+        start: usize,
+        end: usize,
+    },
+    Display(f64),
+}
+
+/// "00" to "99": two digits per division.
+const DIGIT_PAIRS: [u8; 200] = {
+    let mut pairs = [0u8; 200];
+    let mut i = 0;
+    while i < 100 {
+        pairs[2 * i] = b'0' + (i / 10) as u8;
+        pairs[2 * i + 1] = b'0' + (i % 10) as u8;
+        i += 1;
     }
-    // Rust's `Display` of an f64 is its shortest round-trip decimal form.
-    format!("{rounded}")
+    pairs
+};
+
+/// Index of the decimal point in a [`CsvText`] buffer: the integer part ends there, the six
+/// decimals follow it.
+const POINT: usize = 14;
+
+impl CsvNumber {
+    fn text(self) -> CsvText {
+        let value = self.0;
+        let (rounded, millionths) = if value.abs() < CSV_ROUNDING_LIMIT {
+            let scaled = (value * CSV_SCALE).round();
+            (scaled / CSV_SCALE, scaled)
+        } else {
+            (value, f64::NAN)
+        };
+        let mut buffer = [b'0'; 24];
+        if rounded == 0.0 {
+            // Also −0.0: the sign of a rounded-away value says nothing.
+            return CsvText::Digits {
+                buffer,
+                start: POINT - 1,
+                end: POINT,
+            };
+        }
+        if rounded.is_nan() || rounded.abs() >= CSV_INTEGER_PATH_LIMIT {
+            return CsvText::Display(rounded);
+        }
+        // |millionths| < 2^33·10^6 < 2^53: an exact integer, exactly representable in u64.
+        let n = millionths.abs() as u64;
+        let pair = |k: u64| {
+            let k = 2 * k as usize;
+            [DIGIT_PAIRS[k], DIGIT_PAIRS[k + 1]]
+        };
+        let fraction = n % 1_000_000;
+        let mut end = POINT;
+        if fraction != 0 {
+            buffer[POINT] = b'.';
+            buffer[POINT + 1..POINT + 3].copy_from_slice(&pair(fraction / 10_000));
+            buffer[POINT + 3..POINT + 5].copy_from_slice(&pair(fraction / 100 % 100));
+            buffer[POINT + 5..POINT + 7].copy_from_slice(&pair(fraction % 100));
+            end = POINT + 7;
+            while buffer[end - 1] == b'0' {
+                end -= 1;
+            }
+        }
+        // At most ten digits (below 2^33); the buffer starts as '0's, so a zero integer part
+        // is the digit already there.
+        let mut integer = n / 1_000_000;
+        let mut start = POINT;
+        while integer >= 100 {
+            start -= 2;
+            buffer[start..start + 2].copy_from_slice(&pair(integer % 100));
+            integer /= 100;
+        }
+        if integer >= 10 {
+            start -= 2;
+            buffer[start..start + 2].copy_from_slice(&pair(integer));
+        } else {
+            start -= 1;
+            buffer[start] = b'0' + integer as u8;
+        }
+        if rounded < 0.0 {
+            start -= 1;
+            buffer[start] = b'-';
+        }
+        CsvText::Digits { buffer, start, end }
+    }
+
+    /// Writes the text into a byte writer.
+    pub fn write_to<W: Write + ?Sized>(self, out: &mut W) -> std::io::Result<()> {
+        match self.text() {
+            CsvText::Digits { buffer, start, end } => out.write_all(&buffer[start..end]),
+            CsvText::Display(value) => write!(out, "{value}"),
+        }
+    }
+}
+
+impl std::fmt::Display for CsvNumber {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self.text() {
+            CsvText::Digits { buffer, start, end } => {
+                // ASCII digits, '.' and '-' only.
+                f.write_str(std::str::from_utf8(&buffer[start..end]).map_err(|_| std::fmt::Error)?)
+            }
+            CsvText::Display(value) => write!(f, "{value}"),
+        }
+    }
 }
 
 #[cfg(test)]
@@ -210,7 +364,17 @@ mod tests {
 
     #[test]
     fn csv_has_one_column_per_header_name() {
-        let sample = TrajectorySample {
+        let text = trajectory_csv(&[sample()]);
+        let mut lines = text.lines();
+        let header_columns = lines.next().unwrap().split(',').count();
+        let row: Vec<&str> = lines.next().unwrap().split(',').collect();
+        assert_eq!(row.len(), header_columns);
+        assert_eq!(row[4], "0.333333");
+        assert_eq!(row.last(), Some(&"climb"));
+    }
+
+    fn sample() -> TrajectorySample {
+        TrajectorySample {
             t_s: 0.5,
             north_m: 1.0,
             east_m: -2.0,
@@ -241,14 +405,7 @@ mod tests {
             rudder_deg: 0.0,
             throttle: 0.5,
             phase: "climb".to_owned(),
-        };
-        let text = trajectory_csv(&[sample]);
-        let mut lines = text.lines();
-        let header_columns = lines.next().unwrap().split(',').count();
-        let row: Vec<&str> = lines.next().unwrap().split(',').collect();
-        assert_eq!(row.len(), header_columns);
-        assert_eq!(row[4], "0.333333");
-        assert_eq!(row.last(), Some(&"climb"));
+        }
     }
 
     #[test]
@@ -263,6 +420,85 @@ mod tests {
         assert_eq!(csv_number(1.0e12 + 0.25), "1000000000000.25");
         assert_eq!(csv_number(f64::NAN), "NaN");
         assert_eq!(csv_number(f64::NEG_INFINITY), "-inf");
+    }
+
+    /// The formatter before it wrote into a stack buffer: `Display` of the rounded value.
+    fn reference_csv_number(value: f64) -> String {
+        let rounded = if value.abs() < CSV_ROUNDING_LIMIT {
+            (value * 1e6).round() / 1e6
+        } else {
+            value
+        };
+        if rounded == 0.0 {
+            "0".to_owned()
+        } else {
+            format!("{rounded}")
+        }
+    }
+
+    /// Every number is written as `Display` of the rounded value wrote it, and reads back as the
+    /// rounded value bit for bit: over random bit patterns (all magnitudes, signs, subnormals,
+    /// non-finite values), random values of trajectory magnitudes, and the edges of the two
+    /// limits and of the rounding.
+    #[test]
+    fn csv_numbers_match_display_and_round_trip_bit_for_bit() {
+        // xorshift64*: a fixed, reproducible sequence.
+        let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = move || {
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            state.wrapping_mul(0x2545_F491_4F6C_DD1D)
+        };
+        let mut values = vec![
+            CSV_INTEGER_PATH_LIMIT,
+            -CSV_INTEGER_PATH_LIMIT,
+            CSV_INTEGER_PATH_LIMIT - 1e-6,
+            CSV_ROUNDING_LIMIT,
+            CSV_ROUNDING_LIMIT.next_down(),
+            5e-7,
+            -5e-7,
+            4.999_999_999e-7,
+            0.999_999_5,
+            9.999_999_5,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            f64::INFINITY,
+        ];
+        for _ in 0..200_000 {
+            let bits = next();
+            values.push(f64::from_bits(bits));
+            // Uniform mantissa, exponent spread over 1e-8 .. 1e11 as trajectories see them.
+            let unit = (bits >> 11) as f64 / (1u64 << 53) as f64;
+            let exponent = (next() % 20) as i32 - 8;
+            let sign = if bits & 1 == 0 { 1.0 } else { -1.0 };
+            values.push(sign * unit * 10f64.powi(exponent));
+        }
+        let mut bytes = Vec::new();
+        for value in values {
+            let text = CsvNumber(value).to_string();
+            assert_eq!(text, reference_csv_number(value), "{value:e}");
+            bytes.clear();
+            CsvNumber(value).write_to(&mut bytes).unwrap();
+            assert_eq!(bytes, text.as_bytes(), "{value:e}");
+            let read: f64 = text.parse().unwrap();
+            let expected: f64 = reference_csv_number(value).parse().unwrap();
+            if value.is_nan() {
+                assert!(read.is_nan());
+            } else {
+                assert_eq!(read.to_bits(), expected.to_bits(), "{value:e} -> {text}");
+            }
+        }
+    }
+
+    /// A phase with a comma or a line break stays one cell.
+    #[test]
+    fn csv_phase_cannot_split_the_row() {
+        let mut sample = sample();
+        sample.phase = "turn,left\nnow".to_owned();
+        let text = trajectory_csv(&[sample]);
+        assert!(text.lines().nth(1).unwrap().ends_with(",turn left now"));
+        assert_eq!(text.lines().count(), 2);
     }
 
     /// A reader gets back exactly the number the cell states: the value rounded to six decimals
