@@ -19,7 +19,7 @@ pub use profiles::{
     LinearGradient, LinearGradientSpec, LogarithmicShear, LogarithmicShearSpec, PowerLaw,
     PowerLawSpec, RayleighStep, RayleighStepSpec, ReferenceWind, Roughness,
     SHEAR_LAYER_10_90_PER_THICKNESS, ShearLayer, ShearLayerSpec, Still, TabulatedProfile,
-    TabulatedProfileSpec, Uniform, UniformSpec, downwind_unit_ned, sin_cos_deg,
+    TabulatedProfileSpec, Uniform, UniformSpec, downwind_unit_ned,
 };
 
 /// One foot in metres (exact, international foot).

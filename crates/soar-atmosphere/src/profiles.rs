@@ -26,32 +26,10 @@ use crate::{
 };
 
 /// The downwind unit vector (where the air goes) for a meteorological `from_deg`, NED.
-///
-/// Exact for the cardinal directions: a wind from 90° has no north component at all (not the
-/// −6e-17 of `cos(π/2)` in floating point), see [`sin_cos_deg`].
 #[must_use]
 pub fn downwind_unit_ned(from_deg: f64) -> Vector3<f64> {
-    let (sin, cos) = sin_cos_deg(from_deg);
-    // `0.0 - x` rather than `-x`: a zero component is +0, not −0.
-    Vector3::new(0.0 - cos, 0.0 - sin, 0.0)
-}
-
-/// (sin, cos) of an angle in degrees, reduced to ±45° about the nearest multiple of 90° first
-/// (exactly: `rem_euclid` and the subtraction below are exact in floating point, by Sterbenz's
-/// lemma), so that multiples of 90° give exact zeros and ones. Other angles agree with
-/// `to_radians().sin_cos()` to within an ulp or two.
-#[must_use]
-pub fn sin_cos_deg(angle_deg: f64) -> (f64, f64) {
-    let reduced_deg = angle_deg.rem_euclid(360.0);
-    let quadrant = (reduced_deg / 90.0).round();
-    let (sin, cos) = (reduced_deg - 90.0 * quadrant).to_radians().sin_cos();
-    match quadrant as i32 {
-        1 => (cos, -sin),
-        2 => (-sin, -cos),
-        3 => (-cos, sin),
-        // 0 and 4 (from 315° up to 360°).
-        _ => (sin, cos),
-    }
+    let from_rad = from_deg.to_radians();
+    Vector3::new(-from_rad.cos(), -from_rad.sin(), 0.0)
 }
 
 /// A sample of a horizontal profile with speed `s` and `ds/dh` along downwind unit `d`.

@@ -417,36 +417,3 @@ fn thinnest_layers_name_their_field() {
             .is_none()
     );
 }
-
-/// The cardinal directions have exact components (no `cos(π/2)` residue), and every other
-/// direction agrees with `to_radians().sin_cos()` to 1e-14 (the reduction here is exact; the
-/// reference's is not: 1000° is 17.5 rad, whose own rounding is ulp(17.5) ≈ 3.6e-15).
-#[test]
-fn wind_directions_are_exact_at_the_cardinal_points() {
-    use soar_atmosphere::{downwind_unit_ned, sin_cos_deg};
-    for (from_deg, north, east) in [
-        (0.0, -1.0, 0.0),
-        (90.0, 0.0, -1.0),
-        (180.0, 1.0, 0.0),
-        (270.0, 0.0, 1.0),
-        (360.0, -1.0, 0.0),
-        (-90.0, 0.0, 1.0),
-        (450.0, 0.0, -1.0),
-    ] {
-        let d = downwind_unit_ned(from_deg);
-        assert_eq!((d.x, d.y, d.z), (north, east, 0.0), "from {from_deg}°");
-        // +0, never −0.
-        assert!(
-            d.iter().all(|c| *c != 0.0 || c.is_sign_positive()),
-            "{from_deg}"
-        );
-    }
-    let mut angle_deg = -1000.0;
-    while angle_deg < 1000.0 {
-        let (sin, cos) = sin_cos_deg(angle_deg);
-        let (sin_ref, cos_ref) = f64::to_radians(angle_deg).sin_cos();
-        assert!((sin - sin_ref).abs() <= 1e-14, "{angle_deg}");
-        assert!((cos - cos_ref).abs() <= 1e-14, "{angle_deg}");
-        angle_deg += 0.737;
-    }
-}
