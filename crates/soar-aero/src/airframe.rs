@@ -225,6 +225,11 @@ impl AeroModel for PolarModel {
     fn reference_geometry(&self, _wingspan_m: Option<f64>) -> ReferenceGeometry {
         self.reference
     }
+
+    /// The polar depends on α only.
+    fn uses_bank(&self) -> bool {
+        false
+    }
 }
 
 /// The `aero` field of an airframe file.
@@ -324,6 +329,15 @@ impl AeroModel for AnyAeroModel {
             AnyAeroModel::StabilityDerivatives(m) => m.reference_geometry(wingspan_m),
             AnyAeroModel::HybridTables(m) => m.reference_geometry(wingspan_m),
             AnyAeroModel::DragPolar(m) => m.reference_geometry(wingspan_m),
+        }
+    }
+
+    #[inline]
+    fn uses_bank(&self) -> bool {
+        match self {
+            AnyAeroModel::StabilityDerivatives(m) => m.uses_bank(),
+            AnyAeroModel::HybridTables(m) => m.uses_bank(),
+            AnyAeroModel::DragPolar(m) => m.uses_bank(),
         }
     }
 }

@@ -87,7 +87,10 @@ pub struct AeroInput {
     pub controls: ControlDeflections,
     /// Current wingspan for a morphing wing, m; `None` means the model's reference span.
     pub wingspan_m: Option<f64>,
-    /// Bank (roll Euler) angle, rad — the thesis' static tables are swept against it.
+    /// Bank (roll Euler) angle, rad — the thesis' static tables are swept against it. Only
+    /// computed for a model whose [`AeroModel::uses_bank`] is true; NaN otherwise (the caller
+    /// skips the `atan2`, and a model that reads it anyway gives NaN coefficients, not a silently
+    /// wrong zero).
     pub bank_rad: f64,
 }
 
@@ -184,4 +187,11 @@ pub trait AeroModel: Send + Sync + std::fmt::Debug {
     /// Reference geometry for the configuration of `input` (a morphing wing changes span and
     /// area).
     fn reference_geometry(&self, wingspan_m: Option<f64>) -> ReferenceGeometry;
+
+    /// Whether [`AeroModel::coefficients`] reads [`AeroInput::bank_rad`]. The default, `true`,
+    /// is always correct; a model that ignores the bank says `false`, and the 6-DoF derivative
+    /// then skips computing it (an `atan2` per evaluation).
+    fn uses_bank(&self) -> bool {
+        true
+    }
 }

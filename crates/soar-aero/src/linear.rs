@@ -342,6 +342,11 @@ impl AeroModel for StabilityDerivativeModel {
     fn reference_geometry(&self, _wingspan_m: Option<f64>) -> ReferenceGeometry {
         self.reference
     }
+
+    /// Linear in α, β, rates and controls: the bank does not enter.
+    fn uses_bank(&self) -> bool {
+        false
+    }
 }
 
 #[cfg(test)]
@@ -415,6 +420,26 @@ mod tests {
             controls: ControlDeflections::default(),
             wingspan_m: None,
             bank_rad: 0.0,
+        }
+    }
+
+    /// `uses_bank` is false, so the 6-DoF derivative passes NaN: the coefficients must not
+    /// depend on it (bit for bit, pre- and post-stall, with rates and controls).
+    #[test]
+    fn coefficients_ignore_the_bank_as_uses_bank_says() {
+        let m = spec().build("aero").unwrap();
+        assert!(!m.uses_bank());
+        for alpha_deg in [-30.0, -5.0, 2.0, 12.0, 40.0] {
+            let mut with_bank = input(alpha_deg);
+            with_bank.beta_rad = 0.05;
+            with_bank.rates_air_body_radps = Vector3::new(0.3, -0.1, 0.2);
+            with_bank.controls.aileron_rad = 0.1;
+            with_bank.bank_rad = 0.7;
+            let without = AeroInput {
+                bank_rad: f64::NAN,
+                ..with_bank
+            };
+            assert_eq!(m.coefficients(&with_bank), m.coefficients(&without));
         }
     }
 

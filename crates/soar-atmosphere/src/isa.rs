@@ -204,6 +204,7 @@ impl Isa1976 {
     }
 
     /// Standard temperature (without offset) and pressure at a geometric altitude.
+    #[inline]
     fn standard_temperature_pressure(altitude_m: f64) -> (f64, f64) {
         let h = altitude_m.clamp(MIN_ALTITUDE_M, MAX_ALTITUDE_M);
         let geopotential_m = geopotential_altitude_m(h);
@@ -230,6 +231,9 @@ impl Isa1976 {
 }
 
 impl Atmosphere for Isa1976 {
+    // Inlined into the derivative, so that what a caller does not read (the viscosity, in the
+    // 6-DoF derivative) is not computed.
+    #[inline]
     fn state(&self, altitude_m: f64) -> AtmosphereState {
         let (standard_temperature_k, pressure_pa) = Self::standard_temperature_pressure(altitude_m);
         let temperature_k = standard_temperature_k + self.temperature_offset_k;

@@ -37,6 +37,7 @@ impl Default for AtmosphereModel {
 }
 
 impl Atmosphere for AtmosphereModel {
+    #[inline]
     fn state(&self, altitude_m: f64) -> AtmosphereState {
         match self {
             Self::Isa1976(model) => model.state(altitude_m),

@@ -213,8 +213,12 @@ impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
         let mut moment = Vector3::zeros();
         if air.airspeed_mps > MIN_AERO_AIRSPEED_MPS {
             // Roll of the 3-2-1 sequence from the rotation matrix: φ = atan2(R₃₂, R₃₃) (one atan2
-            // instead of the full Euler-angle extraction).
-            let roll_rad = r[(2, 1)].atan2(r[(2, 2)]);
+            // instead of the full Euler-angle extraction), only for a model that reads it.
+            let roll_rad = if self.aero.uses_bank() {
+                r[(2, 1)].atan2(r[(2, 2)])
+            } else {
+                f64::NAN
+            };
             let input = AeroInput {
                 airspeed_mps: air.airspeed_mps,
                 alpha_rad: air.alpha_rad,
