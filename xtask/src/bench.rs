@@ -24,6 +24,8 @@ pub(crate) struct BenchArgs {
     packages: Vec<String>,
     /// Criterion's name filter.
     filter: Option<String>,
+    /// Instead of the criterion benches: soar beside JSBSim (`--jsbsim`, [`crate::jsbsim`]).
+    pub(crate) jsbsim: bool,
 }
 
 impl BenchArgs {
@@ -35,6 +37,7 @@ impl BenchArgs {
             baseline: None,
             packages: Vec::new(),
             filter: None,
+            jsbsim: false,
         };
         let mut it = args.iter();
         while let Some(arg) = it.next() {
@@ -49,12 +52,16 @@ impl BenchArgs {
                 "--save-baseline" => parsed.save_baseline = Some(value("a baseline name")?),
                 "--baseline" => parsed.baseline = Some(value("a baseline name")?),
                 "-p" | "--package" => parsed.packages.push(value("a package name")?),
+                "--jsbsim" => parsed.jsbsim = true,
                 other if other.starts_with('-') => bail!(
                     "bench: unknown option `{other}`; expected --warm-up S, --measurement S, \
-                     --save-baseline NAME, --baseline NAME, -p PACKAGE or a name filter"
+                     --save-baseline NAME, --baseline NAME, -p PACKAGE, --jsbsim or a name filter"
                 ),
                 other => parsed.filter = Some(other.to_owned()),
             }
+        }
+        if parsed.jsbsim && args.len() > 1 {
+            bail!("bench: --jsbsim takes no other option (it times whole runs, not criterion)");
         }
         if parsed.save_baseline.is_some() && parsed.baseline.is_some() {
             bail!("bench: give --save-baseline or --baseline, not both");
@@ -101,6 +108,9 @@ fn seconds(option: &str, text: &str) -> Result<f64> {
 }
 
 pub(crate) fn run(root: &Path, args: &BenchArgs) -> Result<()> {
+    if args.jsbsim {
+        return crate::jsbsim::run(root);
+    }
     let started = SystemTime::now();
     let cargo_args = args.cargo_args();
     println!("+ cargo {}", cargo_args.join(" "));
@@ -273,6 +283,8 @@ mod tests {
         assert!(parse(&["--warm-up", "-1"]).is_err());
         assert!(parse(&["--save-baseline", "a", "--baseline", "b"]).is_err());
         assert!(parse(&["--bogus"]).is_err());
+        assert!(parse(&["--jsbsim"]).unwrap().jsbsim);
+        assert!(parse(&["--jsbsim", "rk4"]).is_err());
     }
 
     #[test]

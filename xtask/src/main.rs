@@ -8,9 +8,11 @@
 //! - The tidy checks (`tidy.rs`, run by `cargo test --workspace`) hold the crate graph to
 //!   docs/ARCHITECTURE.md and the code to rooms of a readable size.
 //! - `cargo xtask bench` runs the criterion benches with short warm-up and measurement times and
-//!   prints name, median and change against the baseline.
+//!   prints name, median and change against the baseline; `cargo xtask bench --jsbsim` times
+//!   `soar run` beside JSBSim's c172x instead (`jsbsim.rs`).
 
 mod bench;
+mod jsbsim;
 mod plot;
 #[cfg(test)]
 mod tidy;
@@ -49,7 +51,11 @@ tasks:
         [-p PACKAGE]... [FILTER]
                               run the criterion benches (default 1 s warm-up, 2 s measurement)
                               and print name, median and change against the previous run or
-                              the named baseline";
+                              the named baseline
+  bench --jsbsim              time `soar run` of the thesis scenario beside JSBSim's c172x under
+                              its autopilot (pip-installed into target/jsbsim-venv), median of
+                              5 each, whole process and loop only; writes
+                              target/jsbsim-bench/results.json for the report's section 7";
 
 fn main() -> std::process::ExitCode {
     // The error chain in one message, without a backtrace even when RUST_BACKTRACE is set.

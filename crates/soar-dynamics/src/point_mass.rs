@@ -437,7 +437,8 @@ impl PointMassModel {
         let (_, e_g, e_p) = state.wind_axes();
         let m = self.mass_kg;
         let v = airspeed_mps;
-        let cg = schedule.flight_path_rad.cos();
+        // cos γ from e_γ = (−sinγ·cosψ, −sinγ·sinψ, −cosγ): the same value, without another cos.
+        let cg = -e_g.z;
         let vertical = m * (v * schedule.flight_path_rate_radps + g * cg + wr.dot(&e_g));
         let lateral = m * (v * cg * schedule.heading_rate_radps + wr.dot(&e_p));
         let lift_n = vertical.hypot(lateral);

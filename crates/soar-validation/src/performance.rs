@@ -5,6 +5,8 @@
 //!   `cargo xtask bench` or `cargo bench`), with their age;
 //! - each scenario's real-time factor (simulated seconds per wall-clock second of the runner's
 //!   loop, from its summary);
+//! - soar beside JSBSim, same machine, same run: the real-time factors `cargo xtask bench
+//!   --jsbsim` wrote to `target/jsbsim-bench/results.json`, with that run's machine line;
 //! - how the cost grows with the simulated duration (the thesis' log-shear run at three
 //!   durations) and with parallel sweep cases (`soar_research::sweep` with 1 and 2 jobs).
 
@@ -136,6 +138,7 @@ fn scenario_files(root: &Path) -> Vec<String> {
 /// A scenario that does not load or run, or a sweep output that cannot be written.
 pub fn section(root: &Path, scratch_dir: &Path) -> Result<Section, ValidationError> {
     let mut rows = criterion_rows(root);
+    rows.extend(jsbsim_rows(root));
     rows.extend(scenario_rows(root)?);
     let (duration_rows, duration_figure) = duration_rows(root)?;
     rows.extend(duration_rows);
@@ -189,6 +192,85 @@ fn criterion_rows(root: &Path) -> Vec<Row> {
         );
     }
     rows
+}
+
+/// soar beside JSBSim from the last `cargo xtask bench --jsbsim` (`target/jsbsim-bench/
+/// results.json`), or a row saying it was not run.
+fn jsbsim_rows(root: &Path) -> Vec<Row> {
+    let key = "performance.jsbsim";
+    let quantity = "soar / JSBSim real-time factor, same machine, same run";
+    let path = root.join("target/jsbsim-bench/results.json");
+    let results: Option<serde_json::Value> = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|text| serde_json::from_str(&text).ok());
+    let Some(r) = results else {
+        return vec![Row::not_run(
+            key,
+            quantity,
+            "—",
+            "no target/jsbsim-bench/results.json: run `cargo xtask bench --jsbsim` first",
+        )];
+    };
+    let number = |pointer: &str| r.pointer(pointer).and_then(serde_json::Value::as_f64);
+    let (Some(ratio_process), Some(ratio_loop)) = (number("/ratio_process"), number("/ratio_loop"))
+    else {
+        return vec![Row::not_run(
+            key,
+            quantity,
+            "—",
+            "target/jsbsim-bench/results.json has no ratio: rerun `cargo xtask bench --jsbsim`",
+        )];
+    };
+    let age_h = number("/measured_unix_s").map_or(0.0, |measured| {
+        let now = SystemTime::now()
+            .duration_since(SystemTime::UNIX_EPOCH)
+            .map_or(0.0, |d| d.as_secs_f64());
+        (now - measured) / 3600.0
+    });
+    let factor = |pointer: &str| number(pointer).map_or("?".to_owned(), |f| format!("{f:.0}×"));
+    let machine = r["machine"].as_str().unwrap_or("unknown machine");
+    let version = r
+        .pointer("/jsbsim/version")
+        .and_then(serde_json::Value::as_str)
+        .unwrap_or("?");
+    let runs = number("/runs").unwrap_or(0.0);
+    let note = |what: &str, soar: &str, jsbsim: &str| {
+        format!(
+            "{what}, median of {runs:.0} alternating runs each: soar {} (thesis log-shear \
+             scenario, outputs written) against JSBSim {version} {} (c172x under its autopilot \
+             at 120 Hz, output off); {machine}; measured {age_h:.1} h before this report",
+            factor(soar),
+            factor(jsbsim)
+        )
+    };
+    vec![
+        Row::measured(
+            format!("{key}.ratio_process"),
+            format!("{quantity} (whole process)"),
+            "×",
+            ratio_process,
+            Digits::Fixed(1),
+            note(
+                "whole process",
+                "/soar/realtime_factor_process",
+                "/jsbsim/realtime_factor_process",
+            ),
+        )
+        .machine_dependent(),
+        Row::measured(
+            format!("{key}.ratio_loop"),
+            format!("{quantity} (loop only)"),
+            "×",
+            ratio_loop,
+            Digits::Fixed(1),
+            note(
+                "loop only",
+                "/soar/realtime_factor_loop",
+                "/jsbsim/realtime_factor_loop",
+            ),
+        )
+        .machine_dependent(),
+    ]
 }
 
 /// Every shipped scenario once, at its own duration: its real-time factor.

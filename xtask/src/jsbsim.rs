@@ -1,0 +1,337 @@
+//! `cargo xtask bench --jsbsim`: soar beside JSBSim on the same machine, in the same invocation.
+//!
+//! - JSBSim: the `jsbsim` package from PyPI, installed into a virtual environment under
+//!   `target/jsbsim-venv` (created with `python3 -m venv` on first use), flies its shipped
+//!   Cessna 172 (`c172x`, initial condition `reset01`: 100 kt at 4000 ft) in closed loop under
+//!   its own autopilot (heading and altitude hold, `c172ap.xml`) at 120 Hz (JSBSim's default
+//!   rate, the 1/120 s of its c172 scripts), output off, through the small driver below.
+//! - soar: `soar run scenarios/thesis-albatross-uav-log-shear.ron` (6-DoF, PID dynamic-soaring
+//!   cycles, RK4 at 100 Hz, the scenario's own 330 s), outputs written.
+//!
+//! Each is timed [`RUNS`] times, alternating, whole process (wall clock around the process,
+//! interpreter start, loading and writing included) and loop only (soar: the runner's
+//! `wall_time_s` in summary.json; JSBSim: the driver's clock around its `run()` loop); the
+//! medians give real-time factors (simulated s per wall-clock s) and their ratio. The result goes
+//! to `target/jsbsim-bench/results.json`, from which the validation report's section 7 takes its
+//! "soar / JSBSim" rows.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::{Instant, SystemTime, UNIX_EPOCH};
+
+use anyhow::{Context, Result, bail};
+
+/// Runs of each program; the medians are reported.
+const RUNS: usize = 5;
+
+/// The soar scenario.
+const SCENARIO: &str = "scenarios/thesis-albatross-uav-log-shear.ron";
+
+/// JSBSim's simulated duration, s: the thesis scenario's 330 s, so that both pay their start-up
+/// over the same simulated time.
+const JSBSIM_DURATION_S: f64 = 330.0;
+
+/// The JSBSim driver: c172x under its autopilot at 120 Hz, output off. Prints one JSON line.
+const DRIVER: &str = r#"import json, sys, time
+import jsbsim
+
+duration_s = float(sys.argv[1])
+dt_s = 1.0 / 120.0
+fdm = jsbsim.FGFDMExec(None)  # the aircraft shipped with the package
+fdm.set_debug_level(0)
+fdm.load_model("c172x")
+fdm.load_ic("reset01", True)
+# After the model: c172x.xml declares its own outputs (a CSV file, two sockets).
+fdm.disable_output()
+fdm.set_dt(dt_s)
+fdm["propulsion/set-running"] = -1
+fdm["fcs/mixture-cmd-norm"] = 1.0
+fdm["fcs/throttle-cmd-norm"] = 0.8
+fdm.run_ic()
+fdm["ap/heading_setpoint"] = 200.0
+fdm["ap/heading_hold"] = 1
+fdm["ap/altitude_setpoint"] = 4000.0
+fdm["ap/altitude_hold"] = 1
+steps = round(duration_s / dt_s)
+start = time.perf_counter()
+for _ in range(steps):
+    if not fdm.run():
+        sys.exit("JSBSim stopped at t = %.2f s" % fdm.get_sim_time())
+loop_s = time.perf_counter() - start
+print(json.dumps({
+    "simulated_s": fdm.get_sim_time(),
+    "loop_s": loop_s,
+    "altitude_ft": fdm["position/h-sl-ft"],
+    "version": jsbsim.__version__,
+}))
+"#;
+
+/// One timed run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Timing {
+    simulated_s: f64,
+    process_s: f64,
+    loop_s: f64,
+}
+
+/// Medians of [`RUNS`] timings, as real-time factors.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Factors {
+    process: f64,
+    loop_only: f64,
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
+fn factors(timings: &[Timing]) -> Factors {
+    Factors {
+        process: median(
+            timings
+                .iter()
+                .map(|t| t.simulated_s / t.process_s)
+                .collect(),
+        ),
+        loop_only: median(timings.iter().map(|t| t.simulated_s / t.loop_s).collect()),
+    }
+}
+
+fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
+}
+
+/// The virtual environment's Python, created and given `jsbsim` on first use.
+fn venv_python(root: &Path) -> Result<PathBuf> {
+    let venv = root.join("target/jsbsim-venv");
+    let python = venv.join("bin/python");
+    let has_jsbsim = |python: &Path| {
+        Command::new(python)
+            .args(["-c", "import jsbsim"])
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    if python.is_file() && has_jsbsim(&python) {
+        return Ok(python);
+    }
+    println!("+ python3 -m venv {}", venv.display());
+    let status = Command::new("python3")
+        .args(["-m", "venv"])
+        .arg(&venv)
+        .status()
+        .context("could not start `python3 -m venv` (is Python 3 with venv installed?)")?;
+    if !status.success() {
+        bail!("`python3 -m venv {}` failed ({status})", venv.display());
+    }
+    println!("+ {} -m pip install jsbsim", python.display());
+    let status = Command::new(&python)
+        .args(["-m", "pip", "install", "--quiet", "jsbsim"])
+        .status()
+        .context("could not start pip in the virtual environment")?;
+    if !status.success() || !has_jsbsim(&python) {
+        bail!("`pip install jsbsim` failed ({status}): JSBSim comes from PyPI");
+    }
+    Ok(python)
+}
+
+fn time_jsbsim(python: &Path, driver: &Path) -> Result<(Timing, serde_json::Value)> {
+    let started = Instant::now();
+    let output = Command::new(python)
+        .arg(driver)
+        .arg(JSBSIM_DURATION_S.to_string())
+        .current_dir(driver.parent().unwrap_or(Path::new(".")))
+        .output()
+        .context("could not start the JSBSim driver")?;
+    let process_s = started.elapsed().as_secs_f64();
+    if !output.status.success() {
+        bail!(
+            "the JSBSim driver failed ({}): {}",
+            output.status,
+            String::from_utf8_lossy(&output.stderr).trim()
+        );
+    }
+    let stdout = String::from_utf8_lossy(&output.stdout);
+    let line = stdout.lines().last().unwrap_or_default();
+    let report: serde_json::Value = serde_json::from_str(line)
+        .with_context(|| format!("the JSBSim driver printed `{line}`, expected one JSON line"))?;
+    let number = |key: &str| {
+        report[key]
+            .as_f64()
+            .with_context(|| format!("the JSBSim driver's `{key}` is missing"))
+    };
+    Ok((
+        Timing {
+            simulated_s: number("simulated_s")?,
+            process_s,
+            loop_s: number("loop_s")?,
+        },
+        report,
+    ))
+}
+
+fn time_soar(soar: &Path, root: &Path, out: &Path) -> Result<Timing> {
+    let started = Instant::now();
+    let status = Command::new(soar)
+        .args(["run", SCENARIO, "--quiet", "--out"])
+        .arg(out)
+        .current_dir(root)
+        .status()
+        .context("could not start soar")?;
+    let process_s = started.elapsed().as_secs_f64();
+    if !status.success() {
+        bail!("`soar run {SCENARIO}` failed ({status})");
+    }
+    let summary_path = out.join("summary.json");
+    let summary: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(&summary_path)
+            .with_context(|| format!("reading {}", summary_path.display()))?,
+    )
+    .with_context(|| format!("parsing {}", summary_path.display()))?;
+    let number = |key: &str| {
+        summary[key]
+            .as_f64()
+            .with_context(|| format!("{}: no number `{key}`", summary_path.display()))
+    };
+    Ok(Timing {
+        simulated_s: number("sim_time_s")?,
+        process_s,
+        loop_s: number("wall_time_s")?,
+    })
+}
+
+/// The machine line of the results: CPU model, cores and the load average before the runs.
+fn machine() -> String {
+    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
+    let model = cpuinfo
+        .lines()
+        .find_map(|l| {
+            l.strip_prefix("model name")
+                .and_then(|rest| rest.split_once(':'))
+                .map(|(_, m)| m.trim().to_owned())
+        })
+        .unwrap_or_else(|| "unknown CPU".to_owned());
+    let cores = std::thread::available_parallelism().map_or(0, usize::from);
+    let load = std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|l| l.split_whitespace().next().map(str::to_owned))
+        .unwrap_or_else(|| "unknown".to_owned());
+    format!(
+        "{model}, {cores} logical cores, {} {}, load average {load} at the start",
+        std::env::consts::OS,
+        std::env::consts::ARCH
+    )
+}
+
+pub(crate) fn run(root: &Path) -> Result<()> {
+    let machine = machine();
+    let python = venv_python(root)?;
+    println!("+ cargo build --release --package soar");
+    let status = Command::new("cargo")
+        .args(["build", "--release", "--package", "soar"])
+        .current_dir(root)
+        .status()
+        .context("could not start `cargo build`")?;
+    if !status.success() {
+        bail!("`cargo build --release --package soar` failed ({status})");
+    }
+    let soar = target_dir(root).join("release/soar");
+    let scratch = root.join("target/jsbsim-bench");
+    std::fs::create_dir_all(&scratch).with_context(|| format!("creating {}", scratch.display()))?;
+    let driver = scratch.join("c172x_autopilot.py");
+    std::fs::write(&driver, DRIVER).with_context(|| format!("writing {}", driver.display()))?;
+    let soar_out = scratch.join("soar-out");
+
+    let (mut soar_runs, mut jsbsim_runs) = (Vec::new(), Vec::new());
+    let mut jsbsim_report = serde_json::Value::Null;
+    for i in 0..RUNS {
+        // Alternate, so that a change of the machine's load falls on both.
+        soar_runs.push(time_soar(&soar, root, &soar_out)?);
+        let (timing, report) = time_jsbsim(&python, &driver)?;
+        jsbsim_runs.push(timing);
+        jsbsim_report = report;
+        println!(
+            "run {}/{RUNS}: soar {:.3} s ({:.3} s loop), JSBSim {:.3} s ({:.3} s loop)",
+            i + 1,
+            soar_runs[i].process_s,
+            soar_runs[i].loop_s,
+            timing.process_s,
+            timing.loop_s
+        );
+    }
+    let soar_f = factors(&soar_runs);
+    let jsbsim_f = factors(&jsbsim_runs);
+    let version = jsbsim_report["version"].as_str().unwrap_or("?").to_owned();
+    let ratio_process = soar_f.process / jsbsim_f.process;
+    let ratio_loop = soar_f.loop_only / jsbsim_f.loop_only;
+    println!("\nmachine: {machine}");
+    println!("real-time factor, median of {RUNS}:   whole process    loop only");
+    println!(
+        "  soar {SCENARIO:<44} {:>10.0}× {:>11.0}×",
+        soar_f.process, soar_f.loop_only
+    );
+    println!(
+        "  JSBSim {version} c172x autopilot, 120 Hz {:>17.0}× {:>11.0}×",
+        jsbsim_f.process, jsbsim_f.loop_only
+    );
+    println!(
+        "  soar / JSBSim {:>41.1}× {:>11.1}×",
+        ratio_process, ratio_loop
+    );
+
+    let measured_unix_s = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs());
+    let results = serde_json::json!({
+        "machine": machine,
+        "measured_unix_s": measured_unix_s,
+        "runs": RUNS,
+        "soar": {
+            "scenario": SCENARIO,
+            "simulated_s": soar_runs[0].simulated_s,
+            "realtime_factor_process": soar_f.process,
+            "realtime_factor_loop": soar_f.loop_only,
+        },
+        "jsbsim": {
+            "version": version,
+            "aircraft": "c172x, reset01, heading and altitude hold, dt 1/120 s, output off",
+            "simulated_s": jsbsim_runs[0].simulated_s,
+            "realtime_factor_process": jsbsim_f.process,
+            "realtime_factor_loop": jsbsim_f.loop_only,
+        },
+        "ratio_process": ratio_process,
+        "ratio_loop": ratio_loop,
+    });
+    let path = scratch.join("results.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&results)? + "\n")
+        .with_context(|| format!("writing {}", path.display()))?;
+    println!(
+        "\nwritten to {} (section 7 of `cargo xtask validate`)",
+        path.display()
+    );
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn medians_and_factors() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 2.5);
+        let t = |process_s, loop_s| Timing {
+            simulated_s: 10.0,
+            process_s,
+            loop_s,
+        };
+        let f = factors(&[t(1.0, 0.5), t(2.0, 1.0), t(4.0, 0.25)]);
+        assert_eq!(f.process, 5.0);
+        assert_eq!(f.loop_only, 20.0);
+    }
+}
