@@ -450,3 +450,34 @@ fn sweep_rows(root: &Path, scratch_dir: &Path) -> Result<(Vec<Row>, Figure), Val
     };
     Ok((rows, figure))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The rows read what `cargo xtask bench --jsbsim` writes, and say "not run" without it.
+    #[test]
+    fn jsbsim_rows_read_the_bench_results() {
+        let root = std::env::temp_dir().join(format!("soar-jsbsim-rows-{}", std::process::id()));
+        assert_eq!(jsbsim_rows(&root)[0].soar_value, None);
+        let dir = root.join("target/jsbsim-bench");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("results.json"),
+            r#"{"machine": "test CPU", "measured_unix_s": 0, "runs": 5,
+                "soar": {"realtime_factor_process": 6000.0, "realtime_factor_loop": 8000.0},
+                "jsbsim": {"version": "1.3.3", "realtime_factor_process": 500.0,
+                           "realtime_factor_loop": 640.0},
+                "ratio_process": 12.0, "ratio_loop": 12.5}"#,
+        )
+        .unwrap();
+        let rows = jsbsim_rows(&root);
+        std::fs::remove_dir_all(&root).unwrap();
+        assert_eq!(rows.len(), 2);
+        assert_eq!(rows[0].key, "performance.jsbsim.ratio_process");
+        assert_eq!(rows[0].soar_value, Some(12.0));
+        assert_eq!(rows[1].soar_value, Some(12.5));
+        assert!(rows[0].note.contains("soar 6000×") && rows[0].note.contains("JSBSim 1.3.3 500×"));
+        assert!(rows[1].note.contains("test CPU"), "{}", rows[1].note);
+    }
+}
