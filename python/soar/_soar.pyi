@@ -2,6 +2,7 @@
 in :mod:`soar` and :mod:`soar.envs`; these are its building blocks."""
 
 from os import PathLike
+from pathlib import Path
 from typing import Dict, List, Optional, Tuple, Union
 
 import numpy as np
@@ -26,9 +27,9 @@ class Scenario:
     @property
     def description(self) -> str: ...
     @property
-    def path(self) -> str: ...
+    def path(self) -> Path: ...
     @property
-    def airframe_path(self) -> str: ...
+    def airframe_path(self) -> Path: ...
     @property
     def overrides(self) -> List[str]: ...
     @property
@@ -45,7 +46,7 @@ def sweep(
     out: Union[str, PathLike[str]],
     jobs: Optional[int] = None,
     duration_s: Optional[float] = None,
-) -> Tuple[str, Dict[str, Column]]: ...
+) -> Tuple[Path, Dict[str, Column]]: ...
 
 class PointMassEnvCore:
     def __init__(
