@@ -1,5 +1,8 @@
 """Gymnasium environments for learning to soar, stepped in Rust.
 
+``soar/DynamicSoaring6DoF-v0`` (:class:`DynamicSoaring6DoFEnv`) flies the 6-DoF rigid body
+through the autopilot instead; what follows describes the point mass.
+
 ``soar/DynamicSoaring-v0`` flies soar's point-mass model (wind axes: airspeed, air-relative
 flight-path angle and heading, position) in the atmosphere, wind and gravity of any scenario file;
 only the scenario's airframe (its drag polar), air and start are used, not its model or controller::
@@ -68,6 +71,7 @@ except ImportError as error:  # pragma: no cover - the message is the point
 
 __all__ = [
     "CycleExpert",
+    "DynamicSoaring6DoFEnv",
     "DynamicSoaringEnv",
     "DynamicSoaringVectorEnv",
     "default_scenario",
@@ -77,7 +81,11 @@ __all__ = [
 POINT_MASS_ID = "soar/DynamicSoaring-v0"
 """The point-mass environment's id."""
 
+SIX_DOF_ID = "soar/DynamicSoaring6DoF-v0"
+"""The 6-DoF environment's id."""
+
 _DEFAULT_POINT_MASS = "sachs-albatross-log-shear.ron"
+_DEFAULT_SIX_DOF = "thesis-albatross-uav-log-shear.ron"
 
 
 def default_scenario(name: str = _DEFAULT_POINT_MASS) -> str:
@@ -99,6 +107,7 @@ def default_scenario(name: str = _DEFAULT_POINT_MASS) -> str:
 
 
 def _core(
+    kind: Any,
     scenario: Any,
     set: Any,
     control_step_s: float,
@@ -112,10 +121,11 @@ def _core(
     randomize: Tuple[float, float, float],
 ) -> "_soar.PointMassEnvCore":
     if not isinstance(scenario, soar.Scenario):
-        scenario = soar.load(scenario if scenario is not None else default_scenario(), set)
+        default = _DEFAULT_SIX_DOF if kind is _soar.SixDofEnvCore else _DEFAULT_POINT_MASS
+        scenario = soar.load(scenario if scenario is not None else default_scenario(default), set)
     elif set:
         scenario = soar.load(scenario.path, list(scenario.overrides) + soar._overrides(set))
-    return _soar.PointMassEnvCore(
+    return kind(
         scenario,
         control_step_s=control_step_s,
         substep_s=substep_s,
@@ -159,6 +169,7 @@ class DynamicSoaringEnv(gym.Env):
     """
 
     metadata: Dict[str, Any] = {"render_modes": []}
+    _core_class = _soar.PointMassEnvCore
 
     def __init__(
         self,
@@ -178,6 +189,7 @@ class DynamicSoaringEnv(gym.Env):
         render_mode: Optional[str] = None,
     ):
         self.core = _core(
+            self._core_class,
             scenario,
             set,
             control_step_s,
@@ -216,6 +228,23 @@ class DynamicSoaringEnv(gym.Env):
         action = np.ascontiguousarray(action, dtype=np.float64).reshape(-1)
         observation, reward, terminated, truncated, termination = self.core.step(action)
         return observation, reward, terminated, truncated, self._info(termination)
+
+
+class DynamicSoaring6DoFEnv(DynamicSoaringEnv):
+    """One rigid-body aircraft (soar's 6-DoF model with the scenario airframe's aerodynamic
+    tables; default: the thesis' Albatross UAV, scenarios/thesis-albatross-uav-log-shear.ron),
+    flown through soar-guidance's autopilot inner loops (the thesis' cascade).
+
+    The action, in [-1, 1]², is the commanded air-relative flight-path angle (``a[0]`` × 30°) and
+    bank (``a[1]`` × 80°, limited by the autopilot to 73.5°), held for a control step; the
+    autopilot turns them into elevator, aileron and rudder every RK4 sub-step (0.01 s by
+    default); the throttle is closed. Each episode starts trimmed in a glide at the scenario's
+    start (randomised as for the point mass). Observation, reward, termination (the stall also
+    counts α above the airframe's stall angle) and truncation are the point mass's, with the roll
+    angle as the bank. Takes the arguments of :class:`DynamicSoaringEnv`.
+    """
+
+    _core_class = _soar.SixDofEnvCore
 
 
 class DynamicSoaringVectorEnv(VectorEnv):
@@ -304,6 +333,8 @@ def register_envs() -> None:
             entry_point="soar.envs:DynamicSoaringEnv",
             vector_entry_point="soar.envs:DynamicSoaringVectorEnv",
         )
+    if SIX_DOF_ID not in gym.registry:
+        gym.register(id=SIX_DOF_ID, entry_point="soar.envs:DynamicSoaring6DoFEnv")
 
 
 register_envs()

@@ -153,3 +153,26 @@ def test_bad_settings_are_scenario_errors():
         DynamicSoaringEnv(scenario=SACHS, reward="altitude")
     with pytest.raises(soar.ScenarioError, match="control_step_s"):
         DynamicSoaringEnv(scenario=SACHS, control_step_s=0.0)
+
+
+def test_six_dof_env_passes_check_env_and_repeats_with_a_seed():
+    env = gym.make("soar/DynamicSoaring6DoF-v0", scenario=THESIS)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        check_env(env.unwrapped)
+    plan = actions(40)
+    first, second = rollout(env, 9, plan), rollout(env, 9, plan)
+    assert first.shape[0] == 41 and first.tobytes() == second.tobytes()
+
+
+def test_six_dof_env_flies_the_commanded_bank_and_glides_down():
+    """The autopilot's bank hold: 3 s after a 30° bank command the roll is within 5° of it; a
+    glide in the thesis' shear without soaring loses energy."""
+    env = soar.envs.DynamicSoaring6DoFEnv(scenario=THESIS)
+    observation, info = env.reset(seed=0)
+    start_j = info["energy_air_j"]
+    for _ in range(30):
+        observation, _, terminated, _, info = env.step(np.array([0.0, 30.0 / 80.0], dtype=np.float32))
+        assert not terminated
+    assert abs(np.degrees(observation[5]) - 30.0) < 5.0
+    assert info["energy_air_j"] < start_j

@@ -174,7 +174,7 @@ impl EnvConfig {
     }
 }
 
-fn invalid(loaded: &LoadedScenario, field: &str, message: &str) -> ScenarioError {
+pub(crate) fn invalid(loaded: &LoadedScenario, field: &str, message: &str) -> ScenarioError {
     ScenarioError::invalid(&loaded.path, field, message)
 }
 
@@ -221,10 +221,10 @@ pub struct StepOutcome {
 /// SplitMix64 (Vigna), the generator soar-atmosphere's Dryden turbulence uses: small, seedable
 /// and the same on every platform.
 #[derive(Debug, Clone, Copy)]
-struct SplitMix64(u64);
+pub(crate) struct SplitMix64(pub(crate) u64);
 
 impl SplitMix64 {
-    fn next_u64(&mut self) -> u64 {
+    pub(crate) fn next_u64(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
@@ -233,7 +233,7 @@ impl SplitMix64 {
     }
 
     /// Uniform in [-1, 1).
-    fn symmetric(&mut self) -> f64 {
+    pub(crate) fn symmetric(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
     }
 }
@@ -600,7 +600,10 @@ fn start_state(
 
 /// `∂|W_h|/∂h` from the wind and its Jacobian, 1/s: the shear an onboard estimator would report
 /// (`h = −z`, so `∂/∂h = −∂/∂z`); 0 in calm air.
-fn horizontal_speed_gradient(wind: &Vector3<f64>, jacobian: &nalgebra::Matrix3<f64>) -> f64 {
+pub(crate) fn horizontal_speed_gradient(
+    wind: &Vector3<f64>,
+    jacobian: &nalgebra::Matrix3<f64>,
+) -> f64 {
     let speed = wind.xy().norm();
     if speed < 1e-9 {
         return 0.0;
@@ -609,7 +612,7 @@ fn horizontal_speed_gradient(wind: &Vector3<f64>, jacobian: &nalgebra::Matrix3<f
     -(wind.x * d_dz[0] + wind.y * d_dz[1]) / speed
 }
 
-fn clip_unit(x: f64) -> f64 {
+pub(crate) fn clip_unit(x: f64) -> f64 {
     x.clamp(-1.0, 1.0)
 }
 

@@ -14,6 +14,7 @@
 #![warn(clippy::print_stdout, clippy::print_stderr)]
 
 pub mod env;
+pub mod env6;
 mod py_api;
 mod py_env;
 

@@ -15,6 +15,7 @@ use soar_scenario::ScenarioError as RustError;
 use soar_scenario::schema::ModelSpec;
 
 use crate::env::{ACTION_LEN, EnvConfig, PointMassEnv, Reward, VecPointMassEnv};
+use crate::env6::{SIX_DOF_SUBSTEP_S, SixDofEnv};
 use crate::py_api::{Scenario, to_py};
 
 /// The settings a Python caller gives, with the scenario's defaults for the rest.
@@ -398,8 +399,128 @@ impl CycleExpert {
     }
 }
 
+/// One rigid-body aircraft flown through the autopilot (see `soar.envs.DynamicSoaring6DoFEnv`).
+#[pyclass(module = "soar._soar")]
+pub(crate) struct SixDofEnvCore {
+    inner: SixDofEnv,
+}
+
+#[pymethods]
+impl SixDofEnvCore {
+    #[allow(clippy::too_many_arguments)]
+    #[new]
+    #[pyo3(signature = (scenario, control_step_s = 0.1, substep_s = None, time_limit_s = None,
+        reward = "energy", progress_bearing_deg = 0.0, energy_weight = 0.0,
+        termination_reward = 0.0, observe_wind = false, randomize = (0.0, 0.0, 0.0)))]
+    // tidy: one keyword argument per setting (the Python constructor's)
+    fn new(
+        scenario: &Scenario,
+        control_step_s: f64,
+        substep_s: Option<f64>,
+        time_limit_s: Option<f64>,
+        reward: &str,
+        progress_bearing_deg: f64,
+        energy_weight: f64,
+        termination_reward: f64,
+        observe_wind: bool,
+        randomize: (f64, f64, f64),
+    ) -> PyResult<Self> {
+        let config = config(
+            scenario,
+            control_step_s,
+            Some(substep_s.unwrap_or(SIX_DOF_SUBSTEP_S)),
+            time_limit_s,
+            reward,
+            progress_bearing_deg,
+            energy_weight,
+            termination_reward,
+            observe_wind,
+            randomize,
+        )?;
+        let inner = SixDofEnv::new(scenario.loaded.clone(), config).map_err(|e| to_py(&e))?;
+        Ok(Self { inner })
+    }
+
+    /// `(observation_len, action_len, 0, 0, control_step_s, time_limit_s)`.
+    fn describe(&self) -> (usize, usize, f64, f64, f64, f64) {
+        let config = self.inner.config();
+        (
+            config.observation_len(),
+            ACTION_LEN,
+            0.0,
+            0.0,
+            config.control_step_s,
+            config.time_limit_s,
+        )
+    }
+
+    /// The observation's bounds, `(low, high)`.
+    fn observation_bounds(&self) -> (Vec<f32>, Vec<f32>) {
+        let (low, high) = self.inner.observation_bounds();
+        (low.to_vec(), high.to_vec())
+    }
+
+    /// Starts an episode trimmed in a glide; `seed` restarts the random stream.
+    #[pyo3(signature = (seed = None))]
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: Option<u64>,
+    ) -> PyResult<Bound<'py, PyArray1<f32>>> {
+        self.inner.reset(seed).map_err(|e| to_py(&e))?;
+        let mut out = vec![0f32; self.inner.config().observation_len()];
+        self.inner.observe(&mut out);
+        Ok(PyArray1::from_vec(py, out))
+    }
+
+    /// One control step: `(observation, reward, terminated, truncated, termination)`.
+    #[allow(clippy::type_complexity)]
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        action: PyReadonlyArray1<'py, f64>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<f32>>,
+        f64,
+        bool,
+        bool,
+        Option<&'static str>,
+    )> {
+        let a = action.as_slice()?;
+        if a.len() != ACTION_LEN {
+            return Err(PyValueError::new_err(format!(
+                "expected an action of {ACTION_LEN} values, found {}",
+                a.len()
+            )));
+        }
+        let outcome = self.inner.step([a[0], a[1]]);
+        let mut out = vec![0f32; self.inner.config().observation_len()];
+        self.inner.observe(&mut out);
+        Ok((
+            PyArray1::from_vec(py, out),
+            outcome.reward,
+            outcome.termination.is_some(),
+            outcome.truncated,
+            outcome.termination.map(|t| t.name()),
+        ))
+    }
+
+    /// Time since the reset, s.
+    #[getter]
+    fn time_s(&self) -> f64 {
+        self.inner.time_s()
+    }
+
+    /// Air-relative energy, J.
+    #[getter]
+    fn energy_air_j(&self) -> f64 {
+        self.inner.snapshot().energy.air_relative_j
+    }
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PointMassEnvCore>()?;
+    m.add_class::<SixDofEnvCore>()?;
     m.add_class::<VecPointMassEnvCore>()?;
     m.add_class::<CycleExpert>()?;
     Ok(())
