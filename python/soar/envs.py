@@ -1,8 +1,5 @@
 """Gymnasium environments for learning to soar, stepped in Rust.
 
-``soar/DynamicSoaring6DoF-v0`` (:class:`DynamicSoaring6DoFEnv`) flies the 6-DoF rigid body
-through the autopilot instead; what follows describes the point mass.
-
 ``soar/DynamicSoaring-v0`` flies soar's point-mass model (wind axes: airspeed, air-relative
 flight-path angle and heading, position) in the atmosphere, wind and gravity of any scenario file;
 only the scenario's airframe (its drag polar), air and start are used, not its model or controller::
@@ -15,9 +12,12 @@ only the scenario's airframe (its drag polar), air and start are used, not its m
 
     envs = gym.make_vec("soar/DynamicSoaring-v0", num_envs=64, vectorization_mode="vector_entry_point")
 
+``soar/DynamicSoaring6DoF-v0`` (:class:`DynamicSoaring6DoFEnv`) flies the 6-DoF rigid body
+through the autopilot instead; what follows describes the point mass.
+
 **Action** (float32, in [-1, 1]², held for one control step, 0.1 s by default, integrated in
-fixed RK4 sub-steps, 0.05 s by default): ``a[0]`` maps linearly onto the polar's lift coefficient range
-``[CL_min, CL_max]``; ``a[1]`` is the bank rate as a fraction of 90°/s (the bank is limited to
+fixed RK4 sub-steps, 0.05 s by default): ``a[0]`` maps linearly onto the polar's lift
+coefficient range ``[CL_min, CL_max]``; ``a[1]`` is the bank rate as a fraction of 90°/s (the bank is limited to
 ±80°). The aircraft glides (no thrust).
 
 **Observation** (float32): airspeed (m/s), air-relative flight-path angle γ (rad), cos and sin
