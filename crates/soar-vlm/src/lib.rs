@@ -1,0 +1,16 @@
+#![doc = include_str!("../README.md")]
+#![warn(missing_docs)]
+
+mod error;
+mod geometry;
+mod lattice;
+mod solve;
+
+pub use error::VlmError;
+pub use geometry::{
+    Camber, Configuration, ControlSurface, MAX_PANELS, Reference, Section, Spacing, Surface,
+};
+pub use lattice::Lattice;
+pub use solve::{
+    BodyCoefficients, Derivatives, FlightCondition, Solution, StabilityCoefficients, Trefftz,
+};
