@@ -5,6 +5,7 @@
 pub mod acmi;
 pub mod avl;
 pub mod flightgear;
+pub mod geometry;
 pub mod realtime;
 
 use std::path::{Path, PathBuf};

@@ -383,6 +383,22 @@ pub(crate) enum ImportCommand {
     /// Convert an AVL stability-derivative file (OPER → X → ST file) into a
     /// StabilityDerivatives airframe file (docs/avl-import.md).
     Avl(AvlArgs),
+    /// Build a StabilityDerivatives airframe file from a geometry file
+    /// (aircraft-data/geometry/*.ron) with soar's vortex-lattice method (docs/vlm.md).
+    Geometry(GeometryArgs),
+}
+
+/// `soar import geometry` options.
+#[derive(Debug, Args)]
+pub(crate) struct GeometryArgs {
+    /// The geometry file (RON).
+    pub file: PathBuf,
+    /// The airframe file to write, e.g. aircraft-data/NAME.ron.
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Overwrite --out if it exists.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `soar import avl` options: what AVL does not know.

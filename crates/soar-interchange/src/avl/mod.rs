@@ -96,7 +96,7 @@
 mod convert;
 mod error;
 mod parse;
-mod write;
+pub(crate) mod write;
 
 pub use convert::{
     AvlAirframe, AvlAirframeInputs, AvlControlAssignment, AvlControlMapping, AvlControlSign,

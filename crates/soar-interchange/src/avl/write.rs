@@ -288,12 +288,12 @@ fn write_derivative_rows(text: &mut String, sets: &[NotedSet; 5]) {
 
 /// A RON float literal of `v` rounded to [`WRITTEN_SIGNIFICANT_DIGITS`] (Rust's shortest
 /// round-trip form of the rounded value, with a `.0` so that it is a float literal; −0 as 0).
-fn ron_f64(v: f64) -> String {
+pub(crate) fn ron_f64(v: f64) -> String {
     ron_float(round_significant(v))
 }
 
 /// Text for a `//` comment: line breaks and other control characters become spaces.
-pub(super) fn one_line(s: &str) -> String {
+pub(crate) fn one_line(s: &str) -> String {
     s.chars()
         .map(|c| if c.is_control() { ' ' } else { c })
         .collect()
@@ -304,16 +304,16 @@ pub(super) fn one_line(s: &str) -> String {
 /// printed 6 decimals).
 const WRITTEN_SIGNIFICANT_DIGITS: usize = 12;
 
-pub(super) fn round_significant(v: f64) -> f64 {
+pub(crate) fn round_significant(v: f64) -> f64 {
     soar_scenario::overrides::round_significant(v, WRITTEN_SIGNIFICANT_DIGITS)
 }
 
-fn ron_triple(v: [f64; 3]) -> String {
+pub(crate) fn ron_triple(v: [f64; 3]) -> String {
     format!("({}, {}, {})", ron_f64(v[0]), ron_f64(v[1]), ron_f64(v[2]))
 }
 
 /// A RON string literal: quotes and backslashes escaped, control characters replaced by spaces.
-fn ron_string(s: &str) -> String {
+pub(crate) fn ron_string(s: &str) -> String {
     let mut out = String::with_capacity(s.len() + 2);
     out.push('"');
     for c in s.chars() {

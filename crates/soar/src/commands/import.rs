@@ -1,4 +1,6 @@
-//! `soar import avl FILE.st …`: an AVL stability-derivative file into a soar airframe file.
+//! `soar import avl FILE.st …`: an AVL stability-derivative file into a soar airframe file;
+//! `soar import geometry FILE.ron --out …`: a geometry file through soar's vortex-lattice
+//! method (`soar_interchange::geometry`) into one.
 //!
 //! The parsing and the conversion live in `soar_interchange::avl` (its module docs hold every
 //! equation); this module turns the command line and an optional template airframe into the
@@ -7,7 +9,7 @@
 use std::path::Path;
 use std::process::ExitCode;
 
-use crate::args::{AvlArgs, ImportCommand};
+use crate::args::{AvlArgs, GeometryArgs, ImportCommand};
 
 use soar_aero::{AeroModelSpec, AirframeFile, InertiaData, PropulsionData};
 use soar_interchange::avl::{
@@ -30,7 +32,57 @@ pub(crate) fn command(command: ImportCommand) -> ExitCode {
                 ExitCode::from(1)
             }
         },
+        ImportCommand::Geometry(args) => match import_geometry(&args) {
+            Ok(()) => ExitCode::SUCCESS,
+            Err(Failure::Input(message)) => {
+                eprintln!("soar: import geometry: {message}");
+                ExitCode::from(2)
+            }
+            Err(Failure::Output(message)) => {
+                eprintln!("soar: import geometry: {message}");
+                ExitCode::from(1)
+            }
+        },
     }
+}
+
+fn import_geometry(args: &GeometryArgs) -> Result<(), Failure> {
+    use soar_interchange::geometry::{GeometryFile, convert_geometry};
+    let geometry = GeometryFile::read(&args.file).map_err(input)?;
+    let origin = args.file.display().to_string();
+    let out = convert_geometry(&geometry, &origin).map_err(input)?;
+    write_output(&args.out, args.force, &out.text)?;
+    for note in &out.notes {
+        eprintln!("soar: import geometry: note: {note}");
+    }
+    let s = &out.solution;
+    println!(
+        "wrote {} (airframe `{}`: CL {:.4} at alpha {:.2}°, CL_alpha {:.3}/rad, Cm_alpha {:.3}/rad, span efficiency {:.3})",
+        args.out.display(),
+        out.airframe.name(),
+        s.stability.lift,
+        geometry.alpha_ref_rad.to_degrees(),
+        s.stability_derivatives.alpha.lift,
+        s.stability_derivatives.alpha.pitch,
+        s.trefftz.span_efficiency
+    );
+    Ok(())
+}
+
+/// Writes `text` to `out` (creating its folder), refusing to overwrite without `force`.
+fn write_output(out: &Path, force: bool, text: &str) -> Result<(), Failure> {
+    if out.exists() && !force {
+        return Err(input(format!(
+            "{} exists; pass --force to overwrite it",
+            out.display()
+        )));
+    }
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(parent)
+            .map_err(|e| Failure::Output(format!("{}: {e}", parent.display())))?;
+    }
+    std::fs::write(out, text)
+        .map_err(|e| Failure::Output(format!("{}: cannot write: {e}", out.display())))
 }
 
 /// Why an import failed.

@@ -1,0 +1,97 @@
+//! `soar import geometry`: the thesis' Albatross UAV geometry (aircraft-data/geometry/) through
+//! soar's vortex-lattice method into an airframe that `soar check` accepts and that flies the
+//! thesis scenario for 20 s; and the command's errors.
+
+use std::process::Output;
+
+mod common;
+
+use common::{soar, workspace_root};
+
+fn stderr(output: &Output) -> String {
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn geometry_file() -> String {
+    workspace_root()
+        .join("aircraft-data/geometry/albatross-uav.ron")
+        .to_str()
+        .unwrap()
+        .to_owned()
+}
+
+#[test]
+fn imported_albatross_checks_and_flies() {
+    let dir = common::scratch_dir("import-geometry", "fly");
+    let out = dir.join("albatross-vlm.ron");
+    let output = soar(&[
+        "import",
+        "geometry",
+        &geometry_file(),
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    for cited in [
+        "Schlichting turbulent Cf",
+        "lattice dCL/dalpha, stability axes",
+        "geometry ",
+        "negated (soar's sign)",
+    ] {
+        assert!(text.contains(cited), "`{cited}` missing in:\n{text}");
+    }
+    let check = soar(&["check", out.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    let scenario = std::fs::read_to_string(
+        workspace_root().join("scenarios/thesis-albatross-uav-log-shear.ron"),
+    )
+    .unwrap()
+    .replace(
+        "\"../aircraft-data/albatross-uav.ron\"",
+        &format!("{:?}", out.to_str().unwrap()),
+    );
+    let scenario_path = dir.join("scenario.ron");
+    std::fs::write(&scenario_path, scenario).unwrap();
+    let run_dir = dir.join("run");
+    let run = soar(&[
+        "run",
+        scenario_path.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        run_dir.to_str().unwrap(),
+        "--set",
+        "duration_s=20.0",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).unwrap())
+            .unwrap();
+    // 20 s flown: the run was not cut short by ground contact, stall or a failed trim.
+    let t = summary["sim_time_s"].as_f64().unwrap();
+    assert!((t - 20.0).abs() < 1e-6, "{summary}");
+}
+
+#[test]
+fn bad_geometry_exits_2_naming_file_and_field() {
+    let dir = common::scratch_dir("import-geometry", "errors");
+    let bad = std::fs::read_to_string(geometry_file())
+        .unwrap()
+        .replace("spanwise_panels: 24", "spanwise_panels: 2");
+    let path = dir.join("bad.ron");
+    std::fs::write(&path, bad).unwrap();
+    let output = soar(&[
+        "import",
+        "geometry",
+        path.to_str().unwrap(),
+        "--out",
+        dir.join("x.ron").to_str().unwrap(),
+    ]);
+    let message = stderr(&output);
+    assert_eq!(output.status.code(), Some(2), "{message}");
+    assert!(
+        message.contains("bad.ron") && message.contains("surfaces[0].spanwise_panels"),
+        "{message}"
+    );
+}
