@@ -15,9 +15,11 @@
 //! 5. [`talk`]: Barnes (2015): tilted circle, dynamic-soaring thrust, feasibility, snaking.
 //! 6. [`optimal`]: `soar optimize` against Zhao (2004) and Sachs (2005), with closure errors.
 //! 7. [`performance`]: criterion medians, real-time factors, cost against duration and jobs.
+//! 8. [`vlm`]: soar's vortex-lattice method against AVL (simplewing1) and the thesis' SURFACES
+//!    derivatives (Appendix B).
 //!
-//! Sections 1–6 are deterministic (the same numbers on every run on one platform); section 7 is
-//! machine-dependent and never drift-checked.
+//! Sections 1–6 and 8 are deterministic (the same numbers on every run on one platform);
+//! section 7 is machine-dependent and never drift-checked.
 //!
 //! This crate computes; it draws nothing (plots stay with the binaries, as for the CLI).
 #![warn(missing_docs)]
@@ -32,6 +34,7 @@ pub mod performance;
 pub mod report;
 pub mod talk;
 pub mod thesis;
+pub mod vlm;
 
 use std::path::{Path, PathBuf};
 
@@ -112,6 +115,8 @@ pub fn validate(
         log("7. performance");
         sections.push(performance::section(root, &options.scratch_dir)?);
     }
+    log("8. vortex-lattice method");
+    sections.push(vlm::section(root)?);
     Ok(sections)
 }
 

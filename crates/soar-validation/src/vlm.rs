@@ -1,0 +1,241 @@
+//! Section 8: soar's vortex-lattice method (soar-vlm) against AVL's `simplewing1` case and
+//! against the thesis' SURFACES derivatives of the Albatross UAV (Joseph 2021, Appendix B).
+
+use soar_interchange::geometry::{GeometryFile, convert_geometry};
+use soar_vlm::{
+    Camber, Configuration, FlightCondition, Lattice, Reference, Section as VlmSection, Spacing,
+    Surface,
+};
+
+use crate::ValidationError;
+use crate::report::{Digits, Row, Section};
+
+/// AVL's simplewing1 (VortexLattice.jl test/runtests.jl, "AVL - Run 1" and "Run 11").
+fn simplewing_rows(rows: &mut Vec<Row>) -> Result<(), ValidationError> {
+    let section = |x: f64, y: f64, chord: f64| VlmSection {
+        leading_edge_m: [x, y, 0.0],
+        chord_m: chord,
+        twist_rad: 2f64.to_radians(),
+        camber: Camber::Flat,
+        control: None,
+    };
+    let config = Configuration {
+        surfaces: vec![Surface {
+            name: "wing".into(),
+            sections: vec![section(0.0, 0.0, 2.2), section(0.4, 7.5, 1.8)],
+            spanwise_panels: 12,
+            spanwise_spacing: Spacing::Uniform,
+            chordwise_panels: 1,
+            chordwise_spacing: Spacing::Uniform,
+            mirror: true,
+        }],
+        reference: Reference {
+            area_m2: 30.0,
+            chord_m: 2.0,
+            span_m: 15.0,
+            point_m: [0.5, 0.0, 0.0],
+        },
+    };
+    let s = Lattice::new(&config)
+        .map_err(|e| ValidationError::Model(e.to_string()))?
+        .solve(&FlightCondition {
+            alpha_rad: 1f64.to_radians(),
+            ..Default::default()
+        });
+    let d = &s.stability_derivatives;
+    let src = "AVL, in VortexLattice.jl's tests";
+    for (key, name, avl, ours) in [
+        ("cl", "CL", 0.24324, s.stability.lift),
+        ("cdi", "CDi (near field)", 0.00243, s.stability.drag),
+        (
+            "cdff",
+            "CDi (Trefftz plane)",
+            0.00245,
+            s.trefftz.induced_drag,
+        ),
+        ("cm", "Cm", -0.02252, s.stability.pitch),
+        ("cla", "CL_α", 4.638088, d.alpha.lift),
+        ("cma", "Cm_α", -0.429247, d.alpha.pitch),
+        ("clb", "Cl'_β", -0.025749, d.beta.roll),
+        ("clp", "Cl'_p", -0.518725, d.roll_rate.roll),
+        ("cmq", "Cm_q", -0.517094, d.pitch_rate.pitch),
+        ("clr", "Cl'_r", 0.064243, d.yaw_rate.roll),
+        ("cnp", "Cn'_p", -0.019846, d.roll_rate.yaw),
+        ("cnr", "Cn'_r", -0.000898, d.yaw_rate.yaw),
+    ] {
+        rows.push(Row::compared(
+            format!("vlm.simplewing.{key}"),
+            format!("simplewing1 {name}"),
+            "",
+            avl,
+            src,
+            ours,
+            0.01 * avl.abs(),
+            Digits::Fixed(6),
+            "tolerance 1 % (the issue's; VortexLattice.jl's rtol)",
+        ));
+    }
+    Ok(())
+}
+
+/// The thesis comparison: (key, name, Appendix B per radian, soar, note when over 10 %).
+type ThesisRow = (&'static str, &'static str, f64, f64, &'static str);
+
+/// Why the assumed tail and fin change a derivative (Table 3.6 gives neither).
+const TAIL: &str = "the tail's size and arm are assumed (the thesis publishes neither); this \
+                    derivative is mostly the tail's";
+const FIN: &str = "the fin's size, arm and height are assumed (not published); this derivative \
+                   is mostly the fin's";
+
+/// Albatross UAV: aircraft-data/geometry/albatross-uav.ron against Appendix B.
+fn albatross_rows(root: &std::path::Path, rows: &mut Vec<Row>) -> Result<(), ValidationError> {
+    let path = root.join("aircraft-data/geometry/albatross-uav.ron");
+    let g = GeometryFile::read(&path).map_err(|e| ValidationError::Model(e.to_string()))?;
+    let out = convert_geometry(&g, "aircraft-data/geometry/albatross-uav.ron")
+        .map_err(|e| ValidationError::Model(e.to_string()))?;
+    let s = &out.solution;
+    let d = &s.stability_derivatives;
+    let control = |name: &str| {
+        d.controls
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, c)| *c)
+            .unwrap_or_default()
+    };
+    let (aileron, elevator) = (control("aileron"), control("elevator"));
+    let lattice = Lattice::new(&Configuration {
+        surfaces: g.surfaces.clone(),
+        reference: g.reference,
+    })
+    .map_err(|e| ValidationError::Model(e.to_string()))?;
+    let cl0 = lattice.solve(&FlightCondition::default()).stability.lift;
+    let np = s.neutral_point_x_m(g.reference.chord_m, g.reference.point_m[0]) / g.reference.chord_m;
+    let polar = out
+        .airframe
+        .drag_polar()
+        .ok_or_else(|| ValidationError::Model("the imported airframe has no polar".into()))?;
+    let table: [ThesisRow; 22] = [
+        (
+            "cl0",
+            "CL at α = 0 (CLo)",
+            0.33233,
+            cl0,
+            "calibrated: the wing incidence is set for it",
+        ),
+        ("cl", "CL at α = 2°", 0.51854, s.stability.lift, ""),
+        ("cla", "CL_α", 5.33451, d.alpha.lift, ""),
+        ("cma", "Cm_α", -0.61665, d.alpha.pitch, ""),
+        (
+            "hn",
+            "neutral point hn = x_np/c",
+            0.98474,
+            np,
+            "calibrated: the airframe's x position is set for Table 3.7's Xneu",
+        ),
+        (
+            "cdi",
+            "CDi at α = 2°",
+            0.00149,
+            s.trefftz.induced_drag,
+            "SURFACES' CDi implies e = CL²/(πA·CDi) = 5.4, impossible for a planar wing (e <= ~1); soar's Trefftz-plane value has e = 1.007",
+        ),
+        ("cyb", "CY_β", -0.15263, d.beta.side, FIN),
+        (
+            "clb",
+            "Cl'_β",
+            -0.02189,
+            d.beta.roll,
+            "dihedral and anhedral angles and their span stations are assumed (the text names only 'inner dihedral, outboard anhedral'), and the fin adds its share",
+        ),
+        ("cnb", "Cn'_β", 0.04906, d.beta.yaw, FIN),
+        ("cyp", "CY_p", 0.02934, d.roll_rate.side, FIN),
+        ("clp", "Cl'_p", -0.52680, d.roll_rate.roll, ""),
+        (
+            "cnp",
+            "Cn'_p",
+            -0.03515,
+            d.roll_rate.yaw,
+            "the wing's part (−CL/8 for an elliptic load: −0.066) is offset by the fin's, whose size is assumed",
+        ),
+        ("clq", "CL_q", 7.01912, d.pitch_rate.lift, TAIL),
+        ("cmq", "Cm_q", -9.85655, d.pitch_rate.pitch, TAIL),
+        ("cyr", "CY_r", 0.09801, d.yaw_rate.side, FIN),
+        ("clr", "Cl'_r", 0.12400, d.yaw_rate.roll, ""),
+        ("cnr", "Cn'_r", -0.03367, d.yaw_rate.yaw, FIN),
+        (
+            "clda",
+            "Cl'_δa (SURFACES' sign: right wing down)",
+            0.29458,
+            -aileron.roll,
+            "aileron span (outer 0.5 m of each wing) and hinge (75 % chord) are assumed",
+        ),
+        ("clde", "CL_δe", 0.46625, elevator.lift, ""),
+        ("cmde", "Cm_δe", -1.26382, elevator.pitch, TAIL),
+        (
+            "cdmin",
+            "CD_min of the polar",
+            0.01,
+            polar.cd_min(),
+            "Table 3.6's value is the thesis' CFD; soar's is the fully turbulent flat-plate estimate (no laminar run, which a sailplane wing at Re 3e5 has), a deliberate upper bound",
+        ),
+        (
+            "k",
+            "induced-drag factor k",
+            0.04028,
+            polar.k(),
+            "Table 3.6's k (e = 0.7386) holds the viscous drag due to lift of the CFD polar; the lattice's is inviscid (e ≈ 1)",
+        ),
+    ];
+    for (key, name, thesis, ours, why) in table {
+        let tolerance = 0.10 * thesis.abs();
+        let note = if (ours - thesis).abs() <= tolerance {
+            if why.is_empty() {
+                "tolerance 10 %".to_owned()
+            } else {
+                format!("tolerance 10 %; {why}")
+            }
+        } else {
+            format!("over 10 %: {why}")
+        };
+        rows.push(Row::compared(
+            format!("vlm.albatross.{key}"),
+            format!("Albatross UAV {name}"),
+            "",
+            thesis,
+            "Joseph (2021) App. B / Tables 3.6, 3.7",
+            ours,
+            tolerance,
+            Digits::Fixed(5),
+            note,
+        ));
+    }
+    Ok(())
+}
+
+/// Section 8 (deterministic).
+///
+/// # Errors
+/// [`ValidationError::Model`] when the geometry file does not convert.
+pub fn section(root: &std::path::Path) -> Result<Section, ValidationError> {
+    let mut rows = Vec::new();
+    simplewing_rows(&mut rows)?;
+    albatross_rows(root, &mut rows)?;
+    Ok(Section {
+        number: 8,
+        title: "Vortex-lattice method".into(),
+        intro: "`soar_vlm` (docs/vlm.md) against two references. First AVL's `simplewing1` \
+                case as VortexLattice.jl's tests set it up (semispan 7.5, chords 2.2 and 1.8, \
+                2° incidence, 12 × 1 uniform panels per half, α = 1°; stability axes, AVL's \
+                signs). Then the thesis' Albatross UAV geometry \
+                (`aircraft-data/geometry/albatross-uav.ron`, imported by `soar import \
+                geometry`) at α = 2° against Appendix B's SURFACES derivatives (stability axes, \
+                per radian) and Table 3.6's polar. The thesis publishes the span, area, mass \
+                and inertia but not the planform details or the tail, so those are assumed \
+                (marked in the file), and two numbers are calibrated to published ones (CLo, \
+                the neutral point); rows that differ by more than 10 % say why."
+            .into(),
+        rows,
+        notes: Vec::new(),
+        figures: Vec::new(),
+    })
+}
