@@ -379,6 +379,8 @@ pub(crate) struct FlyArgs {
 
 /// What `soar import` can read.
 #[derive(Debug, Subcommand)]
+// The command line is parsed once; boxing AvlArgs would only complicate its many fields.
+#[allow(clippy::large_enum_variant)]
 pub(crate) enum ImportCommand {
     /// Convert an AVL stability-derivative file (OPER → X → ST file) into a
     /// StabilityDerivatives airframe file (docs/avl-import.md).
