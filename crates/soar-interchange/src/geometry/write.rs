@@ -166,6 +166,16 @@ pub(super) fn airframe_text(doc: &Document<'_>) -> String {
         "        alpha_ref_rad: {}, // {src}: alpha_ref_rad",
         ron_f64(g.alpha_ref_rad)
     );
+    write_polar(&mut t, doc, &src);
+    write_rows(&mut t, doc.rows);
+    let _ = writeln!(t, "    ),");
+    let _ = writeln!(t, ")");
+    t
+}
+
+/// The polar (lattice induced drag plus profile drag) and the stall model.
+fn write_polar(t: &mut String, doc: &Document<'_>, src: &str) {
+    let g = doc.geometry;
     let _ = writeln!(t, "        polar: (");
     for (name, n) in ["cd_min", "induced", "cl_at_min_drag"]
         .iter()
@@ -210,7 +220,11 @@ pub(super) fn airframe_text(doc: &Document<'_>) -> String {
         ron_f64(g.stall.decay_width_rad)
     );
     let _ = writeln!(t, "        ),");
-    for (row, (name, axes)) in doc.rows.iter().zip([
+}
+
+/// soar's five derivative rows.
+fn write_rows(t: &mut String, rows: &[Row; 5]) {
+    for (row, (name, axes)) in rows.iter().zip([
         ("lift", "CL, stability axes"),
         ("side_force", "CY, body y"),
         ("roll", "Cl, body x"),
@@ -244,7 +258,4 @@ pub(super) fn airframe_text(doc: &Document<'_>) -> String {
         }
         let _ = writeln!(t, "        ),");
     }
-    let _ = writeln!(t, "    ),");
-    let _ = writeln!(t, ")");
-    t
 }
