@@ -512,6 +512,9 @@ pub struct CycleTracker {
     powered_duration_s: f64,
     powered_throttle: f64,
     preview_s: f64,
+    captured: bool,
+    energy_at_last_wrap_m: Option<f64>,
+    last_energy_height_m: f64,
     start_time_s: Option<f64>,
     phase_s: f64,
     cycles: u32,
@@ -523,6 +526,10 @@ const PHASE_RATE_RANGE: (f64, f64) = (0.3, 3.0);
 /// Largest heading-rate correction, rad/s (assumed: 20°/s, below the thesis' 25°/s turn-rate
 /// limit of Table 3.5).
 const HEADING_CORRECTION_MAX_RADPS: f64 = 0.35;
+/// Largest change of the specific energy between two passes through the cycle's start, as a
+/// fraction of it, at which the tracker counts itself on the cycle (assumed: 1 %, half the
+/// 2 % margin of the minimum-wind criterion).
+const CAPTURE_ENERGY_FRACTION: f64 = 0.01;
 /// Candidate advances evaluated per update (odd: the nominal rate 1 is one of them).
 const PHASE_CANDIDATES: usize = 28;
 
@@ -543,6 +550,9 @@ impl CycleTracker {
             powered_duration_s: spec.powered_duration_s,
             powered_throttle: spec.powered_throttle,
             preview_s: spec.preview_s.unwrap_or(default_preview_s),
+            captured: false,
+            energy_at_last_wrap_m: None,
+            last_energy_height_m: 0.0,
             start_time_s: None,
             phase_s: 0.0,
             cycles: 0,
@@ -588,7 +598,20 @@ impl CycleTracker {
         self.phase_s = best.1;
         if self.phase_s >= period {
             self.phase_s -= period;
-            self.cycles += 1;
+            // Cycles count from capture: the first pass through the cycle's start whose
+            // air-relative energy differs from the previous pass's by less than
+            // CAPTURE_ENERGY_FRACTION, so that the start's transient (a powered climb, a surplus
+            // being spent) is not cycle 1.
+            let e = self.last_energy_height_m;
+            if !self.captured {
+                self.captured = self
+                    .energy_at_last_wrap_m
+                    .is_some_and(|previous| (e - previous).abs() < CAPTURE_ENERGY_FRACTION * e);
+            }
+            self.energy_at_last_wrap_m = Some(e);
+            if self.captured {
+                self.cycles += 1;
+            }
         }
     }
 
@@ -606,6 +629,7 @@ impl CycleTracker {
         let energy_height_m = observation.height_m() + v * v / (2.0 * g);
         let reference_energy_height_m = r.height_m + r.airspeed_mps.powi(2) / (2.0 * g);
         let surplus_m = energy_height_m - reference_energy_height_m;
+        self.last_energy_height_m = energy_height_m;
         let target_height_m = if surplus_m >= 0.0 {
             r.height_m + surplus_m
         } else {
@@ -653,7 +677,8 @@ impl CycleTracker {
         let lift_coefficient = (n * self.reference.wing_loading_n_m2() / dynamic_pressure)
             .clamp(self.lift_range.0, self.lift_range.1);
         let elapsed = observation.time_s - self.start_time_s.unwrap_or(observation.time_s);
-        let throttle = if elapsed < self.powered_duration_s {
+        // The powered start adds energy only while the aircraft has less than the cycle's.
+        let throttle = if elapsed < self.powered_duration_s && surplus_m < 0.0 {
             self.powered_throttle
         } else {
             0.0
@@ -670,11 +695,7 @@ impl CycleTracker {
     /// The log status.
     pub fn status(&self) -> ControllerStatus {
         ControllerStatus {
-            phase: if self.start_time_s.is_some() {
-                "track"
-            } else {
-                "engage"
-            },
+            phase: if self.captured { "track" } else { "engage" },
             target_heading_rad: self
                 .last
                 .map(|r| r.heading_rad.rem_euclid(std::f64::consts::TAU)),
@@ -690,6 +711,9 @@ impl CycleTracker {
         self.start_time_s = None;
         self.phase_s = 0.0;
         self.cycles = 0;
+        self.captured = false;
+        self.energy_at_last_wrap_m = None;
+        self.last_energy_height_m = 0.0;
         self.last = None;
     }
 }

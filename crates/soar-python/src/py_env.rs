@@ -342,9 +342,8 @@ impl CycleExpert {
         }
         let context = BuildContext {
             stall_speed_mps: Some(inner.stall_speed_mps()),
-            read_text: None,
-            notify: None,
             point_mass: Some(PointMassAirframe::of_model(inner.model())),
+            ..BuildContext::default()
         };
         let controller = PointMassControllerSpec::DynamicSoaring(Box::new(spec))
             .build(&context)

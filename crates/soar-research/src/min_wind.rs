@@ -8,16 +8,25 @@
 //! energy is the right measure: inertial energy is not Galilean-invariant, and in a uniform wind
 //! the air-relative energy can only decay.
 //!
-//! **Search.** The criterion is assumed monotone in the parameter (more wind, more energy harvested)
-//! between `lo` and `hi`: `hi` must sustain and `lo` must not, checked first. Each step halves the
-//! bracket until it is no wider than `tol`; the threshold reported is the bracket's upper end, the
-//! weakest value *seen* to sustain. Every evaluation is kept, so a non-monotone response shows in
-//! the output.
+//! **Search.** The criterion need not be monotone in the parameter: a controller may fail in a band
+//! above its threshold (a phase of its cycle that meets the ground at one wind and not at the
+//! next). So the search first scans `scan_points` evenly spaced values from `lo` to `hi` (in
+//! parallel), then bisects between the highest scanned value that does not sustain and the one
+//! above it — the bracket below which nothing higher fails on the scan — until it is no wider than
+//! `tol`. The threshold reported is that bracket's upper end: the weakest value above which every
+//! evaluated value sustains. Bands of failing values above a sustaining one are reported
+//! (`non_monotone`), with the weakest value seen to sustain at all. `hi` must sustain and `lo`
+//! must not; when either is refused the result still carries every evaluation (`refused` says
+//! why), so `min-wind.json` shows what was flown.
+//!
+//! A scenario whose tracking controller finds no optimal cycle at a value (the wind below the
+//! cycle's minimum) counts as not sustaining there (`end_reason` `no_optimal_cycle`).
 
 use std::path::Path;
 
 use serde::Serialize;
 
+use rayon::prelude::*;
 use soar_scenario::overrides::Override;
 use soar_scenario::overrides::ron_float;
 use soar_scenario::summary::RunSummary;
@@ -45,7 +54,15 @@ pub struct MinWindOptions {
     pub margin_fraction: f64,
     /// Overrides the scenario's duration, s (it must leave room for `cycles` cycles).
     pub duration_s: Option<f64>,
+    /// `--set` overrides applied before the searched parameter.
+    pub overrides: Vec<Override>,
+    /// Values of the coarse scan before the bisection, ≥ 2 (the ends included).
+    pub scan_points: usize,
 }
+
+/// Default number of scan points (assumed: five values resolve a failing band a quarter of the
+/// range wide, for five runs on two cores).
+pub const DEFAULT_SCAN_POINTS: usize = 5;
 
 /// One run of the search.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -79,11 +96,21 @@ pub struct MinWindResult {
     pub margin_fraction: f64,
     /// Bisection tolerance.
     pub tol: f64,
-    /// The weakest value seen to sustain (the bracket's upper end).
-    pub threshold: f64,
+    /// The `--set` overrides, as given.
+    pub overrides: Vec<String>,
+    /// The weakest value above which every evaluated value sustains (the bracket's upper end);
+    /// `None` when the bracket was refused.
+    pub threshold: Option<f64>,
     /// The final bracket `[does not sustain, sustains]`.
-    pub bracket: [f64; 2],
-    /// Every run, in the order made.
+    pub bracket: Option<[f64; 2]>,
+    /// The weakest value seen to sustain at all (below `threshold` when the response is not
+    /// monotone).
+    pub lowest_sustaining: Option<f64>,
+    /// Bands `[from, to]` of scanned values that fail above a value that sustains.
+    pub non_monotone: Vec<[f64; 2]>,
+    /// Why the search stopped without a threshold (`HI` fails or `LO` sustains).
+    pub refused: Option<String>,
+    /// Every run, in the order made (the scan in ascending order, then the bisection).
     pub evaluations: Vec<Evaluation>,
 }
 
@@ -156,23 +183,162 @@ pub fn min_wind(
             "expected a dotted path such as wind.reference.speed_mps",
         ));
     }
+    if options.scan_points < 2 {
+        return Err(bad("--scan", "expected at least 2 points (LO and HI)"));
+    }
     let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
         path: path.to_owned(),
         source,
     })?;
-    let run_options = RunOptions {
-        duration_s: options.duration_s,
+    // The scenario must load with the overrides and the bracket's ends before anything flies.
+    for value in [options.lo, options.hi] {
+        load_scenario_str(&text, path, &with_value(options, &path_segments, value))?;
+    }
+    let search = Search {
+        text: &text,
+        path,
+        options,
+        segments: &path_segments,
     };
-    let mut scenario_name = String::new();
-    let mut evaluations = Vec::new();
-    let mut evaluate = |value: f64| -> Result<bool, ScenarioError> {
-        let overrides = [Override {
-            path: path_segments.clone(),
-            value: ron_float(value),
-        }];
-        let loaded = load_scenario_str(&text, path, &overrides)?;
-        scenario_name.clone_from(&loaded.scenario.name);
-        let summary = run(&loaded, &run_options)?.summary;
+    let scan: Vec<f64> = (0..options.scan_points)
+        .map(|i| {
+            options.lo + (options.hi - options.lo) * i as f64 / (options.scan_points - 1) as f64
+        })
+        .collect();
+    let scanned: Vec<(Evaluation, String)> = scan
+        .par_iter()
+        .map(|&v| search.evaluate(v))
+        .collect::<Result<_, _>>()?;
+    let scenario_name = scanned[0].1.clone();
+    let mut evaluations: Vec<Evaluation> = Vec::new();
+    for (e, _) in scanned {
+        log(&e);
+        evaluations.push(e);
+    }
+    let sustained: Vec<bool> = evaluations.iter().map(|e| e.sustained).collect();
+    let n = sustained.len();
+    let non_monotone = failing_bands(&scan, &sustained);
+    let refused = if !sustained[n - 1] {
+        Some(format!(
+            "HI = {} does not sustain {} cycles; raise HI",
+            options.hi, options.cycles
+        ))
+    } else if sustained[0] {
+        Some(format!(
+            "LO = {} already sustains {} cycles; lower LO",
+            options.lo, options.cycles
+        ))
+    } else {
+        None
+    };
+    let mut bracket = None;
+    if refused.is_none() {
+        // The highest scanned value that fails, and the one above it.
+        let j = (0..n).rev().find(|&i| !sustained[i]).unwrap_or(0);
+        let (mut lo, mut hi) = (scan[j], scan[j + 1]);
+        while hi - lo > options.tol {
+            let mid = 0.5 * (lo + hi);
+            let (e, _) = search.evaluate(mid)?;
+            log(&e);
+            let ok = e.sustained;
+            evaluations.push(e);
+            if ok {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        bracket = Some([lo, hi]);
+    }
+    let lowest_sustaining = evaluations
+        .iter()
+        .filter(|e| e.sustained)
+        .map(|e| e.value)
+        .reduce(f64::min);
+    Ok(MinWindResult {
+        scenario: scenario_name,
+        param: options.param.clone(),
+        cycles: options.cycles,
+        margin_fraction: options.margin_fraction,
+        tol: options.tol,
+        overrides: options
+            .overrides
+            .iter()
+            .map(|o| format!("{}={}", o.path.join("."), o.value))
+            .collect(),
+        threshold: bracket.map(|b| b[1]),
+        bracket,
+        lowest_sustaining,
+        non_monotone,
+        refused,
+        evaluations,
+    })
+}
+
+/// The overrides of a run at `value`: the user's, then the searched parameter.
+fn with_value(options: &MinWindOptions, segments: &[String], value: f64) -> Vec<Override> {
+    let mut overrides = options.overrides.clone();
+    overrides.push(Override {
+        path: segments.to_vec(),
+        value: ron_float(value),
+    });
+    overrides
+}
+
+/// Maximal runs of failing scan values that lie above a sustaining one, as `[from, to]`.
+fn failing_bands(values: &[f64], sustained: &[bool]) -> Vec<[f64; 2]> {
+    let mut bands = Vec::new();
+    let mut seen_sustain = false;
+    let mut start: Option<usize> = None;
+    for (i, &ok) in sustained.iter().enumerate() {
+        if ok {
+            if let Some(s) = start.take() {
+                bands.push([values[s], values[i - 1]]);
+            }
+            seen_sustain = true;
+        } else if seen_sustain && start.is_none() {
+            start = Some(i);
+        }
+    }
+    if let Some(s) = start {
+        bands.push([values[s], values[values.len() - 1]]);
+    }
+    bands
+}
+
+/// One scenario text searched over one parameter.
+struct Search<'a> {
+    text: &'a str,
+    path: &'a Path,
+    options: &'a MinWindOptions,
+    segments: &'a [String],
+}
+
+impl Search<'_> {
+    /// Flies the scenario at `value`; the evaluation and the scenario's name.
+    fn evaluate(&self, value: f64) -> Result<(Evaluation, String), ScenarioError> {
+        let options = self.options;
+        let overrides = with_value(options, self.segments, value);
+        let loaded = load_scenario_str(self.text, self.path, &overrides)?;
+        let run_options = RunOptions {
+            duration_s: options.duration_s,
+        };
+        let summary = match run(&loaded, &run_options) {
+            Ok(result) => result.summary,
+            Err(ScenarioError::NoOptimalCycle { reason, .. }) => {
+                let evaluation = Evaluation {
+                    value,
+                    sustained: false,
+                    cycles: 0,
+                    end_reason: "no_optimal_cycle".to_owned(),
+                    energy_first_cycle_end_j: None,
+                    energy_cycle_n_end_j: None,
+                    reason,
+                };
+                return Ok((evaluation, loaded.scenario.name));
+            }
+            Err(other) => return Err(other),
+        };
         let verdict = sustains(&summary, options.cycles, options.margin_fraction);
         let energy_at = |n: usize| summary.cycles.get(n).map(|c| c.energy_air_end_j);
         let evaluation = Evaluation {
@@ -184,46 +350,6 @@ pub fn min_wind(
             energy_cycle_n_end_j: energy_at(options.cycles - 1),
             reason: verdict.err().unwrap_or_default(),
         };
-        log(&evaluation);
-        let sustained = evaluation.sustained;
-        evaluations.push(evaluation);
-        Ok(sustained)
-    };
-    let (mut lo, mut hi) = (options.lo, options.hi);
-    if !evaluate(hi)? {
-        return Err(bad(
-            "--range",
-            &format!(
-                "HI = {hi} does not sustain {} cycles; raise HI",
-                options.cycles
-            ),
-        ));
+        Ok((evaluation, loaded.scenario.name))
     }
-    if evaluate(lo)? {
-        return Err(bad(
-            "--range",
-            &format!(
-                "LO = {lo} already sustains {} cycles; lower LO",
-                options.cycles
-            ),
-        ));
-    }
-    while hi - lo > options.tol {
-        let mid = 0.5 * (lo + hi);
-        if evaluate(mid)? {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-    }
-    Ok(MinWindResult {
-        scenario: scenario_name,
-        param: options.param.clone(),
-        cycles: options.cycles,
-        margin_fraction: options.margin_fraction,
-        tol: options.tol,
-        threshold: hi,
-        bracket: [lo, hi],
-        evaluations,
-    })
 }

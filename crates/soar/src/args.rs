@@ -236,6 +236,14 @@ pub(crate) struct MinWindArgs {
     /// Search bracket LO..HI: HI must sustain, LO must not.
     #[arg(long)]
     pub range: String,
+    /// Override a field of the scenario by its dotted path with a RON value before the search,
+    /// as `soar run --set` (repeat for several).
+    #[arg(long = "set", value_name = "PATH=VALUE", value_parser = parse_override)]
+    pub overrides: Vec<Override>,
+    /// Values of the coarse scan from LO to HI before the bisection (≥ 2), which finds a band
+    /// that fails above a value that sustains.
+    #[arg(long, default_value_t = soar_research::min_wind::DEFAULT_SCAN_POINTS)]
+    pub scan: usize,
     /// Cycles to sustain (≥ 2).
     #[arg(long, default_value_t = 5)]
     pub cycles: usize,

@@ -30,6 +30,8 @@ pub(crate) fn command(args: &MinWindArgs) -> ExitCode {
         tol: args.tol,
         margin_fraction: args.margin,
         duration_s: args.duration,
+        overrides: args.overrides.clone(),
+        scan_points: args.scan,
     };
     let mut log = |e: &Evaluation| {
         if !args.quiet {
@@ -50,15 +52,32 @@ pub(crate) fn command(args: &MinWindArgs) -> ExitCode {
     {
         return output_error(&error);
     }
-    println!(
-        "min wind:  {} = {} sustains {} cycles; bracket [{}, {}] after {} runs",
-        result.param,
-        result.threshold,
-        result.cycles,
-        result.bracket[0],
-        result.bracket[1],
-        result.evaluations.len()
-    );
+    for band in &result.non_monotone {
+        println!(
+            "not monotone: {} = {}..{} fails above a value that sustains",
+            result.param, band[0], band[1]
+        );
+    }
+    match (&result.refused, result.threshold, result.bracket) {
+        (Some(reason), _, _) => {
+            eprintln!(
+                "soar: {}: --range: {reason} (every evaluation is in {})",
+                args.file.display(),
+                out.join("min-wind.json").display()
+            );
+            return ExitCode::from(super::EXIT_CONFIG);
+        }
+        (None, Some(threshold), Some([lo, hi])) => println!(
+            "min wind:  {} = {} sustains {} cycles; bracket [{}, {}] after {} runs",
+            result.param,
+            threshold,
+            result.cycles,
+            lo,
+            hi,
+            result.evaluations.len()
+        ),
+        _ => {}
+    }
     if !args.quiet {
         println!("outputs:   {}", out.join("min-wind.json").display());
     }
