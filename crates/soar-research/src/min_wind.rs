@@ -353,3 +353,23 @@ impl Search<'_> {
         Ok((evaluation, loaded.scenario.name))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::failing_bands;
+
+    #[test]
+    fn a_failing_band_above_a_sustaining_value_is_reported() {
+        let v = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0];
+        // Fails, sustains, fails, fails, sustains, sustains: one band, 3..4.
+        let s = [false, true, false, false, true, true];
+        assert_eq!(failing_bands(&v, &s), vec![[3.0, 4.0]]);
+        // Monotone: none.
+        assert!(failing_bands(&v, &[false, false, true, true, true, true]).is_empty());
+        // A failing top end after a sustaining value.
+        assert_eq!(
+            failing_bands(&v, &[false, true, true, true, true, false]),
+            vec![[6.0, 6.0]]
+        );
+    }
+}

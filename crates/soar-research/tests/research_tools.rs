@@ -206,11 +206,13 @@ fn min_wind_brackets_the_threshold_a_fine_sweep_finds() {
         tol: 0.5,
         margin_fraction: soar_research::min_wind::DEFAULT_MARGIN_FRACTION,
         duration_s: Some(duration_s),
+        overrides: Vec::new(),
+        scan_points: 2,
     };
     let result = min_wind(&path, &options, &mut |_| {}).unwrap();
-    let [lo, hi] = result.bracket;
+    let [lo, hi] = result.bracket.unwrap();
     assert!(hi - lo <= 0.5 && lo < hi, "{lo}..{hi}");
-    assert_eq!(result.threshold, hi);
+    assert_eq!(result.threshold, Some(hi));
     // log2(24 / 0.5) rounds up to 6 halvings, plus the two ends.
     assert_eq!(result.evaluations.len(), 8);
 
@@ -239,6 +241,34 @@ fn min_wind_brackets_the_threshold_a_fine_sweep_finds() {
             hi + d
         );
     }
+}
+
+/// A bracket whose HI does not sustain is refused, but the result keeps every evaluation of the
+/// scan (min-wind.json is written from it), and `--set` overrides reach every run.
+#[test]
+fn a_refused_bracket_keeps_every_evaluation_and_the_overrides_apply() {
+    let path = scenario_path(LOG_SHEAR);
+    let options = MinWindOptions {
+        param: "wind.reference.speed_mps".to_owned(),
+        lo: 1.0,
+        hi: 3.0,
+        cycles: 2,
+        tol: 0.5,
+        margin_fraction: soar_research::min_wind::DEFAULT_MARGIN_FRACTION,
+        duration_s: None,
+        // 20 s cannot hold two cycles after the 14-s powered start: nothing sustains.
+        overrides: vec!["duration_s=20.0".parse().unwrap()],
+        scan_points: 3,
+    };
+    let result = min_wind(&path, &options, &mut |_| {}).unwrap();
+    assert_eq!(result.evaluations.len(), 3);
+    assert!(result.evaluations.iter().all(|e| !e.sustained));
+    assert!(result.threshold.is_none() && result.bracket.is_none());
+    let refused = result.refused.unwrap();
+    assert!(refused.contains("HI = 3"), "{refused}");
+    assert_eq!(result.overrides, vec!["duration_s=20.0".to_owned()]);
+    let values: Vec<f64> = result.evaluations.iter().map(|e| e.value).collect();
+    assert_eq!(values, vec![1.0, 2.0, 3.0]);
 }
 
 /// The profile against the MIL-F-8785C formula the scenario names: W(h) = W_ref·ln(h/z0)/ln(h_ref/z0)

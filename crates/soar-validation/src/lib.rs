@@ -34,7 +34,8 @@ pub mod performance;
 pub mod report;
 pub mod talk;
 pub mod thesis;
-pub mod vlm;
+mod tracking;
+mod vlm;
 
 use std::path::{Path, PathBuf};
 
@@ -117,6 +118,8 @@ pub fn validate(
     }
     log("8. vortex-lattice method");
     sections.push(vlm::section(root)?);
+    log("9. flying the optimum");
+    sections.push(tracking::section(root)?);
     Ok(sections)
 }
 

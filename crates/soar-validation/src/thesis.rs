@@ -356,6 +356,10 @@ fn min_wind_rows(
         tol: 0.1,
         margin_fraction: soar_research::min_wind::DEFAULT_MARGIN_FRACTION,
         duration_s: Some(150.0),
+        overrides: Vec::new(),
+        // LO and HI only: the plain bisection of the bracket (the scan's job is to find a
+        // non-monotone band, which this report's figure shows from the evaluations anyway).
+        scan_points: 2,
     };
     let path = root.join(LOG_SHEAR);
     let result =
@@ -363,7 +367,13 @@ fn min_wind_rows(
             path: path.clone(),
             source: Box::new(source),
         })?;
-    let threshold_ftps = result.threshold / FOOT_M;
+    let threshold = result.threshold.ok_or_else(|| {
+        ValidationError::Model(format!(
+            "{LOG_SHEAR}: min-wind: {}",
+            result.refused.clone().unwrap_or_default()
+        ))
+    })?;
+    let threshold_ftps = threshold / FOOT_M;
     rows.push(
         Row::compared(
             "thesis.min_wind.threshold",
@@ -435,7 +445,7 @@ fn min_wind_rows(
          controllers differ (soar's lower turn is flown at the bottom of the shear, where the \
          gradient pays most), so the thresholds belong to the controllers as much as to the \
          aircraft.",
-        options.tol, result.threshold
+        options.tol, threshold
     ));
     Ok(())
 }

@@ -216,7 +216,7 @@ fn albatross_rows(root: &std::path::Path, rows: &mut Vec<Row>) -> Result<(), Val
 ///
 /// # Errors
 /// [`ValidationError::Model`] when the geometry file does not convert.
-pub fn section(root: &std::path::Path) -> Result<Section, ValidationError> {
+pub(crate) fn section(root: &std::path::Path) -> Result<Section, ValidationError> {
     let mut rows = Vec::new();
     simplewing_rows(&mut rows)?;
     albatross_rows(root, &mut rows)?;
