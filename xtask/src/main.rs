@@ -40,6 +40,8 @@ const CI_COMMANDS: &[&[&str]] = &[
     // slurm-wlm and munge when missing; root). Not a cargo test: those pass without services.
     &["bash", "deploy/slurm/ci-test.sh"],
     &["cargo", "xtask", "validate", "--check"],
+    // The Python package in a fresh virtual environment and its pytest suite (python/ci.sh).
+    &["bash", "python/ci.sh"],
 ];
 
 const HELP: &str = "cargo xtask <task>
