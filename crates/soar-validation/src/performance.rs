@@ -139,6 +139,7 @@ fn scenario_files(root: &Path) -> Vec<String> {
 pub fn section(root: &Path, scratch_dir: &Path) -> Result<Section, ValidationError> {
     let mut rows = criterion_rows(root);
     rows.extend(jsbsim_rows(root));
+    rows.extend(python_env_rows(root));
     rows.extend(scenario_rows(root)?);
     let (duration_rows, duration_figure) = duration_rows(root)?;
     rows.extend(duration_rows);
@@ -196,6 +197,63 @@ fn criterion_rows(root: &Path) -> Vec<Row> {
 
 /// soar beside JSBSim from the last `cargo xtask bench --jsbsim` (`target/jsbsim-bench/
 /// results.json`), or a row saying it was not run.
+/// The Gymnasium environments' speed from Python (issue 18), as `bench_env.py --json` wrote it.
+fn python_env_rows(root: &Path) -> Vec<Row> {
+    let command = "python examples/python/bench_env.py --json target/python-bench/results.json \
+                   (in a virtual environment with `pip install ./python`, a release build)";
+    let path = root.join("target/python-bench/results.json");
+    let results: Option<serde_json::Value> = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|text| serde_json::from_str(&text).ok());
+    let number = |pointer: &str| {
+        results
+            .as_ref()
+            .and_then(|r| r.pointer(pointer))
+            .and_then(serde_json::Value::as_f64)
+    };
+    let (Some(single), Some(vector), Some(envs)) = (
+        number("/single_steps_per_s"),
+        number("/vector_steps_per_s"),
+        number("/envs"),
+    ) else {
+        return vec![Row::not_run(
+            "performance.python_env",
+            "point-mass Gymnasium environment from Python, env-steps/s",
+            "—",
+            format!("no target/python-bench/results.json: run `{command}`"),
+        )];
+    };
+    let load = number("/load_average").unwrap_or(f64::NAN);
+    let note =
+        format!("`{command}`; 0.1-s control step, numpy transfer included; load average {load:.2}");
+    let row = |key: &str, quantity: String, value: f64, target: f64| {
+        Row::claim(
+            key,
+            quantity,
+            format!("at least {target:.0} steps/s (issue 18)"),
+            format!("{value:.0} steps/s"),
+            Some(value),
+            value >= target,
+            note.clone(),
+        )
+        .machine_dependent()
+    };
+    vec![
+        row(
+            "performance.python_env.single",
+            "single point-mass env from Python (gymnasium.make, wrappers included)".to_owned(),
+            single,
+            20_000.0,
+        ),
+        row(
+            "performance.python_env.vector",
+            format!("vector env stepped in Rust, {envs:.0} aircraft per call"),
+            vector,
+            200_000.0,
+        ),
+    ]
+}
+
 fn jsbsim_rows(root: &Path) -> Vec<Row> {
     let key = "performance.jsbsim";
     let quantity = "soar / JSBSim real-time factor, same machine, same run";
