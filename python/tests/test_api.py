@@ -78,7 +78,7 @@ def test_errors_are_python_exceptions_with_the_cli_message(soar_bin, tmp_path):
     message = str(error.value)
     assert str(bad) in message and "duration_s" in message
     cli = subprocess.run([soar_bin, "check", str(bad)], capture_output=True, text=True)
-    assert cli.returncode == 2
+    assert cli.returncode == 3  # a configuration error (soar --help: exit codes)
     assert cli.stderr.strip() == f"soar: {message}"
 
     with pytest.raises(soar.ScenarioError, match=r"field `wind\.LogarithmicShear\.nope`"):
