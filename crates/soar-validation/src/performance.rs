@@ -199,8 +199,7 @@ fn criterion_rows(root: &Path) -> Vec<Row> {
 /// results.json`), or a row saying it was not run.
 /// The Gymnasium environments' speed from Python (issue 18), as `bench_env.py --json` wrote it.
 fn python_env_rows(root: &Path) -> Vec<Row> {
-    let command = "python examples/python/bench_env.py --json target/python-bench/results.json \
-                   (in a virtual environment with `pip install ./python`, a release build)";
+    let command = "python examples/python/bench_env.py --json target/python-bench/results.json";
     let path = root.join("target/python-bench/results.json");
     let results: Option<serde_json::Value> = std::fs::read_to_string(&path)
         .ok()
