@@ -1,7 +1,7 @@
 //! Section 8: soar's vortex-lattice method (soar-vlm) against AVL's `simplewing1` case and
 //! against the thesis' SURFACES derivatives of the Albatross UAV (Joseph 2021, Appendix B).
 
-use soar_interchange::geometry::{GeometryFile, convert_geometry};
+use soar_interchange::geometry::{GeometryFile, convert_geometry, convert_geometry_spans};
 use soar_vlm::{
     Camber, Configuration, FlightCondition, Lattice, Reference, Section as VlmSection, Spacing,
     Surface,
@@ -212,6 +212,89 @@ fn albatross_rows(root: &std::path::Path, rows: &mut Vec<Row>) -> Result<(), Val
     Ok(())
 }
 
+/// The thesis' initial telescopic-wing UAV (aircraft-data/geometry/thesis-uav.ron) at 8 ft and,
+/// telescoped by `--spans`, 12 ft, against Appendix A's SURFACES derivatives at α = β = 0 (where
+/// stability and body axes coincide).
+fn morphing_rows(root: &std::path::Path, rows: &mut Vec<Row>) -> Result<(), ValidationError> {
+    let path = root.join("aircraft-data/geometry/thesis-uav.ron");
+    let g = GeometryFile::read(&path).map_err(|e| ValidationError::Model(e.to_string()))?;
+    let out = convert_geometry_spans(
+        &g,
+        "aircraft-data/geometry/thesis-uav.ron",
+        &[8.0 * 0.3048, 12.0 * 0.3048],
+    )
+    .map_err(|e| ValidationError::Model(e.to_string()))?;
+    const HTAIL: &str = "the tail's station is assumed at the fuselage's end (Table 3.1 gives its \
+                         size only) and the lattice has no fuselage; measured: with the tail \
+                         0.54 ft further forward Cm_α is −1.58 at 8 ft and −1.16 at 12 ft (Cm_q \
+                         and CL_q shrink more, as the arm squared), so SURFACES' tail sat ahead \
+                         of the assumed station";
+    const VTAIL: &str = "the fin's height is read from Table 3.1's 'span' (assumed reading) and \
+                         its station is assumed at the fuselage's end; the lattice has no \
+                         fuselage, whose side force SURFACES' model may have had";
+    const CLR: &str = "the wing's share is about CL/4 (CL at α = 0 is the lattice's 0.165, the \
+                       NACA 2412 camber without incidence) and the rest is the fin's, whose \
+                       height and station are assumed";
+    // Appendix A at α = 0 (alpha sweep) and β = 0 (yaw sweep): 8 ft, 12 ft.
+    let appendix: [(&str, &str, [f64; 2], &str); 10] = [
+        ("cla", "CL_α (−CZ_α)", [5.25, 5.49], ""),
+        ("cma", "Cm_α", [-1.69, -1.18], HTAIL),
+        ("clq", "CL_q (−CZ_q)", [9.92, 8.59], HTAIL),
+        ("cmq", "Cm_q", [-15.93, -10.91], HTAIL),
+        ("cyb", "CY_β", [-0.37, -0.24], VTAIL),
+        (
+            "clb",
+            "Cl_β",
+            [-0.0397, -0.0173],
+            "a flat wing's Cl_β comes from the fin alone (no dihedral, no sweep), so the fin's assumed height and the missing fuselage-wing junction decide it",
+        ),
+        ("cnb", "Cn_β", [0.13, 0.06], VTAIL),
+        ("clp", "Cl_p", [-0.54, -0.63], ""),
+        ("clr", "Cl_r", [0.0761, 0.0577], CLR),
+        ("cnr", "Cn_r", [-0.11, -0.035], VTAIL),
+    ];
+    for (i, (span, feet)) in out.spans.iter().zip(["8 ft", "12 ft"]).enumerate() {
+        let d = &span.at_reference.stability_derivatives;
+        let ours = [
+            d.alpha.lift,
+            d.alpha.pitch,
+            d.pitch_rate.lift,
+            d.pitch_rate.pitch,
+            d.beta.side,
+            d.beta.roll,
+            d.beta.yaw,
+            d.roll_rate.roll,
+            d.yaw_rate.roll,
+            d.yaw_rate.yaw,
+        ];
+        for ((key, name, thesis, why), ours) in appendix.iter().zip(ours) {
+            let thesis = thesis[i];
+            let tolerance = 0.10 * thesis.abs();
+            let note = if (ours - thesis).abs() <= tolerance {
+                if why.is_empty() {
+                    "tolerance 10 %".to_owned()
+                } else {
+                    format!("tolerance 10 %; {why}")
+                }
+            } else {
+                format!("over 10 %: {why}")
+            };
+            rows.push(Row::compared(
+                format!("vlm.morphing.{}.{key}", feet.replace(' ', "")),
+                format!("thesis UAV at {feet} {name}"),
+                "",
+                thesis,
+                "Joseph (2021) App. A",
+                ours,
+                tolerance,
+                Digits::Fixed(4),
+                note,
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Section 8 (deterministic).
 ///
 /// # Errors
@@ -220,6 +303,7 @@ pub(crate) fn section(root: &std::path::Path) -> Result<Section, ValidationError
     let mut rows = Vec::new();
     simplewing_rows(&mut rows)?;
     albatross_rows(root, &mut rows)?;
+    morphing_rows(root, &mut rows)?;
     Ok(Section {
         number: 8,
         title: "Vortex-lattice method".into(),
@@ -232,7 +316,12 @@ pub(crate) fn section(root: &std::path::Path) -> Result<Section, ValidationError
                 per radian) and Table 3.6's polar. The thesis publishes the span, area, mass \
                 and inertia but not the planform details or the tail, so those are assumed \
                 (marked in the file), and two numbers are calibrated to published ones (CLo, \
-                the neutral point); rows that differ by more than 10 % say why."
+                the neutral point); rows that differ by more than 10 % say why. Last, the \
+                thesis' initial telescopic-wing UAV (`aircraft-data/geometry/thesis-uav.ron`, \
+                Table 3.1's rectangular wing and tails, nothing calibrated) at its two \
+                wingspans, 12 ft by `soar import geometry --spans 8ft,12ft` (the wing's outer \
+                interval slides, the aileron stays), against Appendix A's SURFACES \
+                derivatives at α = β = 0."
             .into(),
         rows,
         notes: Vec::new(),

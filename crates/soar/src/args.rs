@@ -438,6 +438,10 @@ pub(crate) struct GeometryArgs {
     /// Overwrite --out if it exists.
     #[arg(long)]
     pub force: bool,
+    /// Write the hybrid-table form with wingspan as a table axis, the wing telescoped to each
+    /// of these spans (metres, or with a unit: 8ft,12ft; strictly increasing).
+    #[arg(long, value_delimiter = ',', value_name = "SPAN,SPAN,...")]
+    pub spans: Vec<String>,
 }
 
 /// `soar import avl` options: what AVL does not know.

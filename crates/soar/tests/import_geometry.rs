@@ -74,7 +74,7 @@ fn imported_albatross_checks_and_flies() {
 }
 
 #[test]
-fn bad_geometry_exits_2_naming_file_and_field() {
+fn bad_geometry_exits_3_naming_file_and_field() {
     let dir = common::scratch_dir("import-geometry", "errors");
     let bad = std::fs::read_to_string(geometry_file())
         .unwrap()
@@ -89,9 +89,87 @@ fn bad_geometry_exits_2_naming_file_and_field() {
         dir.join("x.ron").to_str().unwrap(),
     ]);
     let message = stderr(&output);
-    assert_eq!(output.status.code(), Some(2), "{message}");
+    assert_eq!(output.status.code(), Some(3), "{message}");
     assert!(
         message.contains("bad.ron") && message.contains("surfaces[0].spanwise_panels"),
         "{message}"
     );
+}
+
+/// `--spans`: the thesis' initial UAV telescoped to its two spans gives a hybrid-table airframe
+/// that `soar check` accepts and that flies the thesis' initial-UAV scenario for 20 s in place
+/// of the reconstructed tables.
+#[test]
+fn spans_give_a_hybrid_airframe_that_flies() {
+    let dir = common::scratch_dir("import-geometry", "spans");
+    let out = dir.join("thesis-uav-spans.ron");
+    let geometry = workspace_root().join("aircraft-data/geometry/thesis-uav.ron");
+    let output = soar(&[
+        "import",
+        "geometry",
+        geometry.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--spans",
+        "8ft,12ft",
+        "--force",
+    ]);
+    assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(text.contains("HybridTables(") && text.contains("name: \"wingspan\""));
+    let check = soar(&["check", out.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    let scenario = std::fs::read_to_string(
+        workspace_root().join("scenarios/thesis-initial-uav-log-shear.ron"),
+    )
+    .unwrap()
+    .replace(
+        "\"../aircraft-data/thesis-uav.ron\"",
+        &format!("{:?}", out.to_str().unwrap()),
+    );
+    let scenario_path = dir.join("scenario.ron");
+    std::fs::write(&scenario_path, scenario).unwrap();
+    let run_dir = dir.join("run");
+    let run = soar(&[
+        "run",
+        scenario_path.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        run_dir.to_str().unwrap(),
+        "--set",
+        "duration_s=20.0",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).unwrap())
+            .unwrap();
+    let t = summary["sim_time_s"].as_f64().unwrap();
+    assert!((t - 20.0).abs() < 1e-6, "{summary}");
+}
+
+#[test]
+fn bad_spans_exit_3_naming_the_option() {
+    let dir = common::scratch_dir("import-geometry", "bad-spans");
+    for (spans, expected) in [
+        ("12ft,8ft", "strictly increasing"),
+        ("8ft,twelve", "--spans: expected wingspans in metres"),
+        ("0.5,2.4384", "--spans: expected spans of at least"),
+    ] {
+        let output = soar(&[
+            "import",
+            "geometry",
+            workspace_root()
+                .join("aircraft-data/geometry/thesis-uav.ron")
+                .to_str()
+                .unwrap(),
+            "--out",
+            dir.join("x.ron").to_str().unwrap(),
+            "--spans",
+            spans,
+            "--force",
+        ]);
+        let message = stderr(&output);
+        assert_eq!(output.status.code(), Some(3), "{spans}: {message}");
+        assert!(message.contains(expected), "{spans}: {message}");
+    }
 }

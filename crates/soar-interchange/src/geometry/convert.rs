@@ -27,13 +27,23 @@ const POLAR_STENCIL_RAD: f64 = 0.05;
 
 /// Below this a coefficient is rounding noise of a symmetric term (assumed, because the
 /// lattice's symmetric terms come out below 1e-14 and real ones above 1e-6).
-const SYMMETRY_ZERO: f64 = 1e-12;
+pub(super) const SYMMETRY_ZERO: f64 = 1e-12;
 
 /// soar's control names and the primary moment row (3 = Cl, 4 = Cm, 5 = Cn) whose sign they
 /// must have (negative).
 const SOAR_CONTROLS: [(&str, usize); 3] = [("elevator", 4), ("aileron", 3), ("rudder", 5)];
 
-fn field_error(file: &str, field: &str, expected: String) -> GeometryError {
+/// soar's index (0 elevator, 1 aileron, 2 rudder) and primary moment row of a control named
+/// `name` (any case), if it is one of soar's.
+pub(super) fn soar_control(name: &str) -> Option<(usize, usize)> {
+    SOAR_CONTROLS
+        .iter()
+        .enumerate()
+        .find(|(_, (n, _))| n.eq_ignore_ascii_case(name))
+        .map(|(k, (_, primary))| (k, *primary))
+}
+
+pub(super) fn field_error(file: &str, field: &str, expected: String) -> GeometryError {
     GeometryError::Field {
         file: file.to_owned(),
         field: field.to_owned(),
@@ -41,7 +51,7 @@ fn field_error(file: &str, field: &str, expected: String) -> GeometryError {
     }
 }
 
-fn check_scalars(g: &GeometryFile, file: &str) -> Result<(), GeometryError> {
+pub(super) fn check_scalars(g: &GeometryFile, file: &str) -> Result<(), GeometryError> {
     if !(g.alpha_ref_rad.is_finite() && g.alpha_ref_rad.abs() <= 0.3) {
         return Err(field_error(
             file,
@@ -189,7 +199,10 @@ fn skin_friction(g: &GeometryFile, airspeed_mps: f64) -> (f64, String) {
 }
 
 /// The polar: (cd_min, k, cl_at_min_drag) with their sources.
-fn polar(g: &GeometryFile, lattice: &Lattice) -> Result<(Noted, Noted, Noted), GeometryError> {
+pub(super) fn polar(
+    g: &GeometryFile,
+    lattice: &Lattice,
+) -> Result<(Noted, Noted, Noted), GeometryError> {
     let at = |alpha_rad: f64| {
         let s = lattice.solve(&FlightCondition {
             alpha_rad,
@@ -368,18 +381,14 @@ fn rows(s: &Solution, notes: &mut Vec<String>) -> [Row; 5] {
         }
     }
     for (name, derivative) in &b.controls {
-        let Some((k, (_, primary))) = SOAR_CONTROLS
-            .iter()
-            .enumerate()
-            .find(|(_, (n, _))| n.eq_ignore_ascii_case(name))
-        else {
+        let Some((k, primary)) = soar_control(name) else {
             notes.push(format!(
                 "control '{name}' is not soar's elevator, aileron or rudder: left undeflected"
             ));
             continue;
         };
         let v = col(derivative);
-        let primary_value = body(derivative)[*primary];
+        let primary_value = body(derivative)[primary];
         let sign = if primary_value > 0.0 { -1.0 } else { 1.0 };
         if sign < 0.0 {
             notes.push(format!(

@@ -38,11 +38,40 @@
 //! surface's mean chord and t/c the mean of its sections' NACA thickness digits (0.12 for a
 //! section without a NACA code, assumed). No fuselage, no interference, fully turbulent.
 //! Both quadratics add: K = k_p + c, CL_minD = (2 k_p CL_p − b)/(2K), CD_min = the sum's minimum.
+//!
+//! # Several spans ([`convert_geometry_spans`], `--spans`)
+//!
+//! The thesis' morphing study (Joseph 2021, §3.1.3, §3.2.1) flies one airframe at several
+//! wingspans of a telescopic wing, from tables with wingspan as an axis. [`telescoped`] makes the
+//! geometry at a span: the wing (the mirrored surface reaching farthest outboard) keeps
+//! everything inboard — the thesis keeps "the position of the aileron … fixed at the tip of the
+//! 8-foot wing even when the wings are expanded" — and its outer interval slides: out, by a
+//! constant-chord extension continuing the leading-edge line, or in, along the interval. The
+//! reference span follows, the reference area changes by the wing's projected area, the chord
+//! stays. At each span the lattice is solved over α ∈ [−10°, 10°] by 1° (β = 0) and β ∈
+//! [−20°, 20°] by 5° (α = 0), and the single-span import is made; the written `HybridTables`
+//! airframe (soar-aero's `hybrid` module, the thesis' equation (2)) holds:
+//!
+//! - **α tables** of CL, CD, Cm with two sources: `vlm`, the lattice at each breakpoint, and
+//!   `cfd`, the single-span import's static curve with its stall model over ±40° (soar has no
+//!   CFD: past stall the flat-plate blend stands in for it). The VLM validity range is the
+//!   thesis' ±10° narrowed to every span's stall angles, blended over 2°.
+//! - **β tables** of all six coefficients from the lattice; **bank tables** flat at the
+//!   lattice's α = β = 0 value (bank changes no flow angle, and equation (2) is then exact).
+//! - **Rate derivatives** over (wingspan, α) from the lattice at each α breakpoint (body rates),
+//!   **control derivatives** over wingspan at α_ref, mapped and signed as above.
+//! - Drag everywhere as the span's polar at the lattice's CL; its rate and control derivatives
+//!   as the polar's slope times the lift derivative (induced drag follows the lift).
+//!
+//! One mass and inertia serve every span (the hybrid form has one set), and outside the spans'
+//! range the tables hold their end values: import the spans a scenario flies.
 
 mod convert;
+mod spans;
 mod write;
 
 pub use convert::{GeometryAirframe, convert_geometry};
+pub use spans::{SpanAirframe, SpanSolution, convert_geometry_spans, telescoped};
 
 use serde::Deserialize;
 use soar_aero::{InertiaData, PropulsionData, StallSpec};

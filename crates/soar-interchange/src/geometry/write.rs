@@ -49,7 +49,7 @@ pub(super) struct Document<'a> {
 }
 
 /// Geometry axes (x aft, z up) to body axes (x forward, z down).
-fn body(v: [f64; 3]) -> [f64; 3] {
+pub(super) fn body(v: [f64; 3]) -> [f64; 3] {
     [-v[0], v[1], -v[2]]
 }
 
@@ -96,6 +96,46 @@ pub(super) fn airframe_text(doc: &Document<'_>) -> String {
     let _ = writeln!(t, "Airframe(");
     let _ = writeln!(t, "    name: {},", ron_string(&g.name));
     let _ = writeln!(t, "    description: {},", ron_string(&description));
+    write_mass_propulsion(&mut t, g, &src);
+    let r = &g.reference;
+    let _ = writeln!(t, "    aero: StabilityDerivatives(");
+    let _ = writeln!(t, "        reference: (");
+    let _ = writeln!(
+        t,
+        "            area_m2: {}, // {src}: reference.area_m2",
+        ron_f64(r.area_m2)
+    );
+    let _ = writeln!(
+        t,
+        "            span_m: {}, // {src}: reference.span_m",
+        ron_f64(r.span_m)
+    );
+    let _ = writeln!(
+        t,
+        "            chord_m: {}, // {src}: reference.chord_m",
+        ron_f64(r.chord_m)
+    );
+    let _ = writeln!(
+        t,
+        "            moment_reference_body_m: {}, // {src}: reference.point_m = {:?} (geometry axes)",
+        ron_triple(body(r.point_m)),
+        r.point_m
+    );
+    let _ = writeln!(t, "        ),");
+    let _ = writeln!(
+        t,
+        "        alpha_ref_rad: {}, // {src}: alpha_ref_rad",
+        ron_f64(g.alpha_ref_rad)
+    );
+    write_polar(&mut t, doc, &src);
+    write_rows(&mut t, doc.rows);
+    let _ = writeln!(t, "    ),");
+    let _ = writeln!(t, ")");
+    t
+}
+
+/// The `mass` and `propulsion` fields, as the geometry file gives them (body axes).
+pub(super) fn write_mass_propulsion(t: &mut String, g: &GeometryFile, src: &str) {
     let m = &g.mass;
     let _ = writeln!(t, "    mass: (");
     let _ = writeln!(
@@ -136,41 +176,6 @@ pub(super) fn airframe_text(doc: &Document<'_>) -> String {
             ron_f64(static_thrust_n)
         ),
     };
-    let r = &g.reference;
-    let _ = writeln!(t, "    aero: StabilityDerivatives(");
-    let _ = writeln!(t, "        reference: (");
-    let _ = writeln!(
-        t,
-        "            area_m2: {}, // {src}: reference.area_m2",
-        ron_f64(r.area_m2)
-    );
-    let _ = writeln!(
-        t,
-        "            span_m: {}, // {src}: reference.span_m",
-        ron_f64(r.span_m)
-    );
-    let _ = writeln!(
-        t,
-        "            chord_m: {}, // {src}: reference.chord_m",
-        ron_f64(r.chord_m)
-    );
-    let _ = writeln!(
-        t,
-        "            moment_reference_body_m: {}, // {src}: reference.point_m = {:?} (geometry axes)",
-        ron_triple(body(r.point_m)),
-        r.point_m
-    );
-    let _ = writeln!(t, "        ),");
-    let _ = writeln!(
-        t,
-        "        alpha_ref_rad: {}, // {src}: alpha_ref_rad",
-        ron_f64(g.alpha_ref_rad)
-    );
-    write_polar(&mut t, doc, &src);
-    write_rows(&mut t, doc.rows);
-    let _ = writeln!(t, "    ),");
-    let _ = writeln!(t, ")");
-    t
 }
 
 /// The polar (lattice induced drag plus profile drag) and the stall model.

@@ -36,11 +36,11 @@ pub(crate) fn command(command: ImportCommand) -> ExitCode {
             Ok(()) => ExitCode::SUCCESS,
             Err(Failure::Input(message)) => {
                 eprintln!("soar: import geometry: {message}");
-                ExitCode::from(2)
+                ExitCode::from(super::EXIT_CONFIG)
             }
             Err(Failure::Output(message)) => {
                 eprintln!("soar: import geometry: {message}");
-                ExitCode::from(1)
+                ExitCode::from(super::EXIT_RUNTIME)
             }
         },
     }
@@ -50,6 +50,9 @@ fn import_geometry(args: &GeometryArgs) -> Result<(), Failure> {
     use soar_interchange::geometry::{GeometryFile, convert_geometry};
     let geometry = GeometryFile::read(&args.file).map_err(input)?;
     let origin = args.file.display().to_string();
+    if !args.spans.is_empty() {
+        return import_geometry_spans(args, &geometry, &origin);
+    }
     let out = convert_geometry(&geometry, &origin).map_err(input)?;
     write_output(&args.out, args.force, &out.text)?;
     for note in &out.notes {
@@ -67,6 +70,67 @@ fn import_geometry(args: &GeometryArgs) -> Result<(), Failure> {
         s.trefftz.span_efficiency
     );
     Ok(())
+}
+
+/// `--spans`: the hybrid-table form over the given wingspans.
+fn import_geometry_spans(
+    args: &GeometryArgs,
+    geometry: &soar_interchange::geometry::GeometryFile,
+    origin: &str,
+) -> Result<(), Failure> {
+    let spans: Vec<f64> = args
+        .spans
+        .iter()
+        .map(|s| parse_span_m(s))
+        .collect::<Result<_, _>>()?;
+    let out = soar_interchange::geometry::convert_geometry_spans(geometry, origin, &spans)
+        .map_err(input)?;
+    write_output(&args.out, args.force, &out.text)?;
+    for note in &out.notes {
+        eprintln!("soar: import geometry: note: {note}");
+    }
+    println!(
+        "wrote {} (airframe `{}`: hybrid tables over {} wingspans, reference {:.4} m)",
+        args.out.display(),
+        out.airframe.name(),
+        out.spans.len(),
+        out.reference_wingspan_m
+    );
+    for s in &out.spans {
+        let r = &s.at_reference;
+        println!(
+            "  b {:.4} m: S {:.4} m², CL {:.4}, CL_alpha {:.3}/rad, Cm_alpha {:.3}/rad, Cl_p {:.4}, span efficiency {:.3}",
+            s.span_m,
+            s.area_m2,
+            r.stability.lift,
+            r.stability_derivatives.alpha.lift,
+            r.stability_derivatives.alpha.pitch,
+            r.stability_derivatives.roll_rate.roll,
+            r.trefftz.span_efficiency
+        );
+    }
+    Ok(())
+}
+
+/// One `--spans` entry: metres, or a number with `m` or `ft`.
+fn parse_span_m(text: &str) -> Result<f64, Failure> {
+    let t = text.trim();
+    let (number, scale) = if let Some(n) = t.strip_suffix("ft") {
+        (n, 0.3048)
+    } else if let Some(n) = t.strip_suffix('m') {
+        (n, 1.0)
+    } else {
+        (t, 1.0)
+    };
+    number
+        .trim()
+        .parse::<f64>()
+        .map(|v| v * scale)
+        .map_err(|_| {
+            input(format!(
+                "--spans: expected wingspans in metres (or with a unit, e.g. 8ft,12ft), found `{text}`"
+            ))
+        })
 }
 
 /// Writes `text` to `out` (creating its folder), refusing to overwrite without `force`.
