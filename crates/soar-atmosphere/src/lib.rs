@@ -192,6 +192,7 @@ pub trait WindField: Send + Sync + std::fmt::Debug {
 
 /// Height above ground of an NED position, m (`h = −x_2`, ground at `x_2 = 0`).
 #[must_use]
+#[inline]
 pub fn height_m(position_ned_m: &Vector3<f64>) -> f64 {
     -position_ned_m.z
 }

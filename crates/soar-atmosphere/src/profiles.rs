@@ -33,6 +33,9 @@ pub fn downwind_unit_ned(from_deg: f64) -> Vector3<f64> {
 }
 
 /// A sample of a horizontal profile with speed `s` and `ds/dh` along downwind unit `d`.
+// Inlined (as are the profiles' `sample` and `speed_and_gradient`) so that a caller in another
+// crate sees the eight zeros of the Jacobian and the zero time rate, and drops their arithmetic.
+#[inline]
 fn horizontal_sample(downwind: &Vector3<f64>, speed_mps: f64, dspeed_dh_per_s: f64) -> WindSample {
     let mut jacobian = Matrix3::zeros();
     jacobian.set_column(2, &(-dspeed_dh_per_s * downwind));
@@ -55,6 +58,7 @@ macro_rules! horizontal_wind_field {
                 ($layer)(self)
             }
 
+            #[inline]
             fn velocity_ned_mps(
                 &self,
                 position_ned_m: &Vector3<f64>,
@@ -63,6 +67,7 @@ macro_rules! horizontal_wind_field {
                 self.speed_and_gradient(height_m(position_ned_m)).0 * self.downwind
             }
 
+            #[inline]
             fn sample(&self, position_ned_m: &Vector3<f64>, _time_s: f64) -> WindSample {
                 let (speed_mps, gradient_per_s) = self.speed_and_gradient(height_m(position_ned_m));
                 horizontal_sample(&self.downwind, speed_mps, gradient_per_s)
@@ -151,6 +156,7 @@ impl Uniform {
 
     /// Wind speed (m/s) and dW/dh (1/s, zero) at any height.
     #[must_use]
+    #[inline]
     pub fn speed_and_gradient(&self, _height_m: f64) -> (f64, f64) {
         (self.spec.speed_mps, 0.0)
     }
@@ -392,6 +398,7 @@ impl LogarithmicShear {
 
     /// Wind speed (m/s) and its height derivative dW/dh (1/s) at height `height_m`.
     #[must_use]
+    #[inline]
     pub fn speed_and_gradient(&self, height_m: f64) -> (f64, f64) {
         if height_m >= self.floor_m {
             (
@@ -464,6 +471,7 @@ impl PowerLaw {
 
     /// Wind speed (m/s) and dW/dh (1/s) at height `height_m`.
     #[must_use]
+    #[inline]
     pub fn speed_and_gradient(&self, height_m: f64) -> (f64, f64) {
         let s = &self.spec;
         if height_m >= s.floor_height_m {
@@ -517,6 +525,7 @@ impl LinearGradient {
 
     /// Wind speed (m/s) and dW/dh (1/s) at height `height_m`.
     #[must_use]
+    #[inline]
     pub fn speed_and_gradient(&self, height_m: f64) -> (f64, f64) {
         let s = &self.spec;
         let gradient = if height_m > 0.0 && height_m < s.top_height_m {
@@ -581,6 +590,7 @@ impl RayleighStep {
 
     /// Wind speed (m/s) and dW/dh (1/s, zero) at height `height_m`.
     #[must_use]
+    #[inline]
     pub fn speed_and_gradient(&self, height_m: f64) -> (f64, f64) {
         let s = &self.spec;
         if height_m >= s.step_height_m {
@@ -677,6 +687,7 @@ impl ShearLayer {
 
     /// Wind speed (m/s) and dW/dh (1/s) at height `height_m`.
     #[must_use]
+    #[inline]
     pub fn speed_and_gradient(&self, height_m: f64) -> (f64, f64) {
         let s = &self.spec;
         // exp overflows to +inf far below the layer, giving σ = 0 and σ(1 − σ) = 0: no NaN.

@@ -330,6 +330,41 @@ fn rk_step<T: ButcherTableau, V: OdeVector, S: OdeSystem<V>>(
     (y_new, err, k[0], k[T::STAGES - 1])
 }
 
+/// One classical RK4 step (Kutta 1901) of size `h`, written out stage by stage.
+///
+/// The same floating-point operations in the same order as `rk_step::<Rk4>` (stage `i` at
+/// `y + (h·a_i)·k_{i−1}`, time `t + c_i·h`, then `y + Σ (h·b_i)·k_i` in stage order), so the
+/// result is bit-identical; but without the tableau loop's zero tests, the seven-stage array
+/// filled with copies of `y`, and the error estimate a fixed step throws away, which together
+/// cost about as much as the 6-DoF derivative's own arithmetic.
+#[inline]
+fn rk4_step<V: OdeVector, S: OdeSystem<V>>(
+    system: &mut S,
+    t: f64,
+    y: &V,
+    h: f64,
+    stats: &mut IntegratorStats,
+) -> V {
+    let [a1, a2, a3] = [Rk4::A[1][0], Rk4::A[2][1], Rk4::A[3][2]];
+    let k1 = system.derivative(t + Rk4::C[0] * h, y);
+    let mut y2 = *y;
+    y2.axpy(h * a1, &k1);
+    let k2 = system.derivative(t + Rk4::C[1] * h, &y2);
+    let mut y3 = *y;
+    y3.axpy(h * a2, &k2);
+    let k3 = system.derivative(t + Rk4::C[2] * h, &y3);
+    let mut y4 = *y;
+    y4.axpy(h * a3, &k3);
+    let k4 = system.derivative(t + Rk4::C[3] * h, &y4);
+    stats.evaluations += 4;
+    let mut y_new = *y;
+    y_new.axpy(h * Rk4::B[0], &k1);
+    y_new.axpy(h * Rk4::B[1], &k2);
+    y_new.axpy(h * Rk4::B[2], &k3);
+    y_new.axpy(h * Rk4::B[3], &k4);
+    y_new
+}
+
 /// Step-size controller constants (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.4): safety
 /// factor 0.9, growth limited to 5×, shrink to 0.2× per step.
 const SAFETY: f64 = 0.9;
@@ -410,9 +445,11 @@ impl Integrator {
             return Ok((y0, IntegratorStats::default()));
         }
         let y = match self.spec {
-            IntegratorSpec::Rk4 { dt_s } => self.fixed::<Rk4, V, S>(system, t0_s, y0, t1_s, dt_s),
+            IntegratorSpec::Rk4 { dt_s } => self.fixed(system, t0_s, y0, t1_s, dt_s, rk4_step),
             IntegratorSpec::Euler { dt_s } => {
-                self.fixed::<Euler, V, S>(system, t0_s, y0, t1_s, dt_s)
+                self.fixed(system, t0_s, y0, t1_s, dt_s, |system, t, y, h, stats| {
+                    rk_step::<Euler, V, S>(system, t, y, h, None, stats).0
+                })
             }
             IntegratorSpec::DormandPrince {
                 rtol,
@@ -433,13 +470,15 @@ impl Integrator {
         ))
     }
 
-    fn fixed<T: ButcherTableau, V: OdeVector, S: OdeSystem<V>>(
+    /// `n` equal steps of a fixed-step method `step(system, t, y, h, stats) → y(t + h)`.
+    fn fixed<V: OdeVector, S: OdeSystem<V>>(
         &mut self,
         system: &mut S,
         t0_s: f64,
         y0: V,
         t1_s: f64,
         dt_s: f64,
+        step: impl Fn(&mut S, f64, &V, f64, &mut IntegratorStats) -> V,
     ) -> Result<V, IntegrationFailure<V>> {
         let span = t1_s - t0_s;
         let steps = ((span / dt_s) * (1.0 - STEP_COUNT_SLACK)).ceil().max(1.0);
@@ -448,7 +487,7 @@ impl Integrator {
         let mut y = y0;
         let mut t = t0_s;
         for i in 0..n {
-            let (mut y_new, _, _, _) = rk_step::<T, V, S>(system, t, &y, h, None, &mut self.stats);
+            let mut y_new = step(system, t, &y, h, &mut self.stats);
             let t_new = if i + 1 == n {
                 t1_s
             } else {
@@ -593,6 +632,24 @@ mod tests {
                 "observed order {order}, errors {errors:?}"
             );
         }
+    }
+
+    #[test]
+    fn written_out_rk4_is_bit_identical_to_the_tableau_step() {
+        // A nonlinear, time-dependent system, so that every stage's time and state matter.
+        let mut sys = FnSystem(|t: f64, y: &SVector<f64, 3>| {
+            SVector::<f64, 3>::new(y[1] * y[2].sin(), -y[0] + t.cos(), y[0] * y[1] - 0.3 * y[2])
+        });
+        let mut stats = IntegratorStats::default();
+        let mut y = SVector::<f64, 3>::new(0.7, -1.3, 0.4);
+        let mut t = 0.1;
+        for h in [0.01, 0.37, 1e-5, 2.5] {
+            let a = rk4_step(&mut sys, t, &y, h, &mut stats);
+            let (b, _, _, _) = rk_step::<Rk4, _, _>(&mut sys, t, &y, h, None, &mut stats);
+            assert_eq!(a, b, "h = {h}");
+            (t, y) = (t + h, a);
+        }
+        assert_eq!(stats.evaluations, 32);
     }
 
     #[test]
