@@ -255,6 +255,9 @@ impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
         }
     }
 
+    // Inlined into the derivative: its inputs are the loads just computed there, and a call
+    // would pass the whole `RigidBodyLoads` (35 floats) through memory.
+    #[inline]
     fn derivative_from_loads(
         &self,
         state: &RigidBodyState,
