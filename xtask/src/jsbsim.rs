@@ -207,20 +207,8 @@ fn time_soar(soar: &Path, root: &Path, out: &Path) -> Result<Timing> {
 
 /// The machine line of the results: CPU model, cores and the load average before the runs.
 fn machine() -> String {
-    let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
-    let model = cpuinfo
-        .lines()
-        .find_map(|l| {
-            l.strip_prefix("model name")
-                .and_then(|rest| rest.split_once(':'))
-                .map(|(_, m)| m.trim().to_owned())
-        })
-        .unwrap_or_else(|| "unknown CPU".to_owned());
-    let cores = std::thread::available_parallelism().map_or(0, usize::from);
-    let load = std::fs::read_to_string("/proc/loadavg")
-        .ok()
-        .and_then(|l| l.split_whitespace().next().map(str::to_owned))
-        .unwrap_or_else(|| "unknown".to_owned());
+    let (model, cores) = soar_validation::performance::cpu_and_cores();
+    let load = soar_validation::performance::load_average().unwrap_or_else(|| "unknown".to_owned());
     format!(
         "{model}, {cores} logical cores, {} {}, load average {load} at the start",
         std::env::consts::OS,

@@ -82,6 +82,43 @@ pub struct EnvConfig {
 }
 
 impl EnvConfig {
+    /// A control step's outcome from its gain of air-relative energy height and its
+    /// displacement (NED): the selected reward, the termination bonus or penalty, a non-finite
+    /// reward read as divergence, and truncation at the time limit (shared by both
+    /// environments).
+    pub(crate) fn outcome(
+        &self,
+        energy_gain_m: f64,
+        displacement_ned_m: &Vector3<f64>,
+        mut termination: Option<Termination>,
+        time_s: f64,
+    ) -> StepOutcome {
+        let mut reward = match self.reward {
+            Reward::Energy => energy_gain_m,
+            Reward::Progress {
+                bearing_rad,
+                energy_weight,
+            } => {
+                let along = Vector3::new(bearing_rad.cos(), bearing_rad.sin(), 0.0);
+                displacement_ned_m.dot(&along) + energy_weight * energy_gain_m
+            }
+        };
+        if !reward.is_finite() {
+            reward = 0.0;
+            termination = Some(Termination::Diverged);
+        }
+        if termination.is_some() {
+            reward += self.termination_reward;
+        }
+        let truncated =
+            termination.is_none() && time_s >= self.time_limit_s - 1e-9 * self.control_step_s;
+        StepOutcome {
+            reward,
+            termination,
+            truncated,
+        }
+    }
+
     /// Defaults for a scenario: a 0.1-s control step (assumed: 10 Hz, the thesis' guidance rate,
     /// `CycleConfig::period_s`), RK4 sub-steps of [`DEFAULT_SUBSTEP_S`], a bank rate of 90°/s at
     /// full deflection (assumed, about the roll rate of a glider of this size), a ±80° bank limit
@@ -512,32 +549,12 @@ impl PointMassEnv {
         self.update_snapshot();
         let step_s = self.config.control_step_s;
         termination = termination.or_else(|| self.limit_violation(step_s));
-        let energy_gain_m = self.energy_height_m() - energy_before_m;
-        let mut reward = match self.config.reward {
-            Reward::Energy => energy_gain_m,
-            Reward::Progress {
-                bearing_rad,
-                energy_weight,
-            } => {
-                let along = Vector3::new(bearing_rad.cos(), bearing_rad.sin(), 0.0);
-                (self.state.position_ned_m - position_before).dot(&along)
-                    + energy_weight * energy_gain_m
-            }
-        };
-        if !reward.is_finite() {
-            reward = 0.0;
-            termination = Some(Termination::Diverged);
-        }
-        if termination.is_some() {
-            reward += self.config.termination_reward;
-        }
-        let truncated =
-            termination.is_none() && self.time_s >= self.config.time_limit_s - 1e-9 * step_s;
-        StepOutcome {
-            reward,
+        self.config.outcome(
+            self.energy_height_m() - energy_before_m,
+            &(self.state.position_ned_m - position_before),
             termination,
-            truncated,
-        }
+            self.time_s,
+        )
     }
 
     /// Ground or wingtip contact at the current state.

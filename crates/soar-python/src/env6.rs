@@ -27,8 +27,8 @@ use soar_scenario::schema::StopConditions;
 use soar_scenario::{LoadedScenario, ScenarioError};
 
 use crate::env::{
-    ACTION_LEN, BASE_OBSERVATION_LEN, EnvConfig, Reward, SplitMix64, StepOutcome, Termination,
-    clip_unit, horizontal_speed_gradient, invalid,
+    ACTION_LEN, BASE_OBSERVATION_LEN, EnvConfig, SplitMix64, StepOutcome, Termination, clip_unit,
+    horizontal_speed_gradient, invalid,
 };
 
 /// Default RK4 sub-step of the 6-DoF environment, s: the thesis' scenarios' `Rk4(dt_s: 0.01)`
@@ -253,32 +253,12 @@ impl SixDofEnv {
         }
         let step_s = self.config.control_step_s;
         termination = termination.or_else(|| self.limit_violation(step_s));
-        let energy_gain_m = self.energy_height_m() - energy_before_m;
-        let mut reward = match self.config.reward {
-            Reward::Energy => energy_gain_m,
-            Reward::Progress {
-                bearing_rad,
-                energy_weight,
-            } => {
-                let along = Vector3::new(bearing_rad.cos(), bearing_rad.sin(), 0.0);
-                (self.snapshot.position_ned_m - position_before).dot(&along)
-                    + energy_weight * energy_gain_m
-            }
-        };
-        if !reward.is_finite() {
-            reward = 0.0;
-            termination = Some(Termination::Diverged);
-        }
-        if termination.is_some() {
-            reward += self.config.termination_reward;
-        }
-        let truncated =
-            termination.is_none() && self.time_s >= self.config.time_limit_s - 1e-9 * step_s;
-        StepOutcome {
-            reward,
+        self.config.outcome(
+            self.energy_height_m() - energy_before_m,
+            &(self.snapshot.position_ned_m - position_before),
             termination,
-            truncated,
-        }
+            self.time_s,
+        )
     }
 
     /// Ground or wingtip contact (the wingtip from roll and pitch, as the scenario runner).

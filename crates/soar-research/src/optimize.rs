@@ -21,7 +21,6 @@ use std::fmt::Write as _;
 use std::path::Path;
 
 use serde::Serialize;
-use soar_atmosphere::WindModel;
 use soar_scenario::overrides::{Override, apply_overrides, ron_float};
 use soar_scenario::{LoadedScenario, RunOptions, ScenarioError, load_scenario_str};
 use soar_trajopt::{ClosureError, Objective, Solution};
@@ -30,23 +29,8 @@ use soar_trajopt::{ClosureError, Objective, Solution};
 /// controllers (soar-scenario's `optimal` module).
 pub use soar_scenario::optimal::{
     DEFAULT_LOAD_FACTOR_RANGE, OptimizeError, OptimizeRequest, optimize, problem, solve_options,
+    wind_reference,
 };
-
-/// The scenario field the wind scale multiplies, as a `--set` path, and its scaled value.
-pub fn wind_reference(wind: &WindModel, k: f64) -> Option<(String, f64)> {
-    let (field, value) = match wind {
-        WindModel::Uniform(m) => ("wind.speed_mps", m.spec().speed_mps),
-        WindModel::LinearGradient(m) => ("wind.gradient_per_s", m.spec().gradient_per_s),
-        WindModel::LogarithmicShear(m) => match (&m.spec().reference, m.spec().w20_mps) {
-            (Some(reference), _) => ("wind.reference.speed_mps", reference.speed_mps),
-            (None, Some(w20)) => ("wind.w20_mps", w20),
-            (None, None) => return None,
-        },
-        WindModel::PowerLaw(m) => ("wind.reference_speed_mps", m.spec().reference_speed_mps),
-        _ => return None,
-    };
-    Some((field.to_owned(), k * value))
-}
 
 /// `optimal.json`.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -382,20 +382,27 @@ pub fn reference_cycle(
     ReferenceCycle::new(samples, solution.period_s, description).map_err(|e| e.to_string())
 }
 
-/// `; the wind.reference.speed_mps of at least X` for the scenario's reference-wind field.
-fn wind_needed(wind: &WindModel, k: f64) -> String {
+/// The scenario field the wind scale multiplies, as a `--set` path, and its scaled value.
+pub fn wind_reference(wind: &WindModel, k: f64) -> Option<(String, f64)> {
     let (field, value) = match wind {
         WindModel::Uniform(m) => ("wind.speed_mps", m.spec().speed_mps),
         WindModel::LinearGradient(m) => ("wind.gradient_per_s", m.spec().gradient_per_s),
         WindModel::LogarithmicShear(m) => match (&m.spec().reference, m.spec().w20_mps) {
             (Some(reference), _) => ("wind.reference.speed_mps", reference.speed_mps),
             (None, Some(w20)) => ("wind.w20_mps", w20),
-            (None, None) => return String::new(),
+            (None, None) => return None,
         },
         WindModel::PowerLaw(m) => ("wind.reference_speed_mps", m.spec().reference_speed_mps),
-        _ => return String::new(),
+        _ => return None,
     };
-    format!(" ({field} of at least {:.4})", k * value)
+    Some((field.to_owned(), k * value))
+}
+
+/// `; the wind.reference.speed_mps of at least X` for the scenario's reference-wind field.
+fn wind_needed(wind: &WindModel, k: f64) -> String {
+    wind_reference(wind, k).map_or_else(String::new, |(field, value)| {
+        format!(" ({field} of at least {value:.4})")
+    })
 }
 
 /// The 6-DoF airframe's lift curve and pitch trim for the tracker: the lift and pitching-moment

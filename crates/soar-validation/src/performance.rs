@@ -20,8 +20,10 @@ use crate::{ValidationError, load, run};
 
 const LOG_SHEAR: &str = "scenarios/thesis-albatross-uav-log-shear.ron";
 
-/// The machine: CPU model and logical cores.
-fn machine() -> String {
+/// The CPU model (from `/proc/cpuinfo`; "unknown CPU" elsewhere) and the logical cores
+/// available to the process: the machine line of every timing (the report's section 7 and
+/// `cargo xtask bench --jsbsim`).
+pub fn cpu_and_cores() -> (String, usize) {
     let cpuinfo = std::fs::read_to_string("/proc/cpuinfo").unwrap_or_default();
     let model = cpuinfo
         .lines()
@@ -31,17 +33,29 @@ fn machine() -> String {
                 .map(|(_, m)| m.trim().to_owned())
         })
         .unwrap_or_else(|| "unknown CPU".to_owned());
-    let cores = std::thread::available_parallelism().map_or(0, usize::from);
+    (
+        model,
+        std::thread::available_parallelism().map_or(0, usize::from),
+    )
+}
+
+/// The one-minute load average (`/proc/loadavg`): the machine may be shared with other builds.
+pub fn load_average() -> Option<String> {
+    std::fs::read_to_string("/proc/loadavg")
+        .ok()
+        .and_then(|l| l.split_whitespace().next().map(str::to_owned))
+}
+
+/// The machine: CPU model and logical cores.
+fn machine() -> String {
+    let (model, cores) = cpu_and_cores();
     let profile = if cfg!(debug_assertions) {
         "dev profile (opt-level 1)"
     } else {
         "release profile"
     };
-    // The load when the report was made: the machine may be shared with other builds.
-    let load = std::fs::read_to_string("/proc/loadavg")
-        .ok()
-        .and_then(|l| l.split_whitespace().next().map(str::to_owned))
-        .map_or_else(String::new, |l| format!(", load average {l} at the start"));
+    let load =
+        load_average().map_or_else(String::new, |l| format!(", load average {l} at the start"));
     format!(
         "{model}, {cores} logical cores available to the process, {} {}; {profile}{load}",
         std::env::consts::OS,

@@ -187,26 +187,13 @@ fn albatross_rows(root: &std::path::Path, rows: &mut Vec<Row>) -> Result<(), Val
         ),
     ];
     for (key, name, thesis, ours, why) in table {
-        let tolerance = 0.10 * thesis.abs();
-        let note = if (ours - thesis).abs() <= tolerance {
-            if why.is_empty() {
-                "tolerance 10 %".to_owned()
-            } else {
-                format!("tolerance 10 %; {why}")
-            }
-        } else {
-            format!("over 10 %: {why}")
-        };
-        rows.push(Row::compared(
+        rows.push(thesis_row(
             format!("vlm.albatross.{key}"),
             format!("Albatross UAV {name}"),
-            "",
-            thesis,
-            "Joseph (2021) App. B / Tables 3.6, 3.7",
+            (thesis, "Joseph (2021) App. B / Tables 3.6, 3.7"),
             ours,
-            tolerance,
             Digits::Fixed(5),
-            note,
+            why,
         ));
     }
     Ok(())
@@ -268,31 +255,40 @@ fn morphing_rows(root: &std::path::Path, rows: &mut Vec<Row>) -> Result<(), Vali
             d.yaw_rate.yaw,
         ];
         for ((key, name, thesis, why), ours) in appendix.iter().zip(ours) {
-            let thesis = thesis[i];
-            let tolerance = 0.10 * thesis.abs();
-            let note = if (ours - thesis).abs() <= tolerance {
-                if why.is_empty() {
-                    "tolerance 10 %".to_owned()
-                } else {
-                    format!("tolerance 10 %; {why}")
-                }
-            } else {
-                format!("over 10 %: {why}")
-            };
-            rows.push(Row::compared(
+            rows.push(thesis_row(
                 format!("vlm.morphing.{}.{key}", feet.replace(' ', "")),
                 format!("thesis UAV at {feet} {name}"),
-                "",
-                thesis,
-                "Joseph (2021) App. A",
+                (thesis[i], "Joseph (2021) App. A"),
                 ours,
-                tolerance,
                 Digits::Fixed(4),
-                note,
+                why,
             ));
         }
     }
     Ok(())
+}
+
+/// A row against a thesis value with the 10 % tolerance of issue 19, its note giving `why`
+/// (required when the difference is larger).
+fn thesis_row(
+    key: String,
+    name: String,
+    (thesis, source): (f64, &str),
+    ours: f64,
+    digits: Digits,
+    why: &str,
+) -> Row {
+    let tolerance = 0.10 * thesis.abs();
+    let note = if (ours - thesis).abs() <= tolerance {
+        if why.is_empty() {
+            "tolerance 10 %".to_owned()
+        } else {
+            format!("tolerance 10 %; {why}")
+        }
+    } else {
+        format!("over 10 %: {why}")
+    };
+    Row::compared(key, name, "", thesis, source, ours, tolerance, digits, note)
 }
 
 /// Section 8 (deterministic).

@@ -16,8 +16,8 @@ use crate::avl::write::{one_line, ron_f64, ron_string};
 /// The option the spans come from (errors name it).
 const SPANS_FIELD: &str = "--spans";
 
-/// Smallest fraction of its length the outer interval keeps when the wing retracts (assumed, so
-/// that its panels keep an aspect ratio the lattice handles; AVL's guidance is below 1:20).
+/// Smallest fraction of its length the outer interval keeps when the wing retracts (assumed: a
+/// twentieth, so that its panels do not become slivers far narrower than they are long).
 const MIN_RETRACTION_FRACTION: f64 = 0.05;
 
 /// The thesis' VLM validity range, ±10° (§3.1.4), narrowed to the stall angles below.
@@ -168,6 +168,13 @@ pub fn telescoped(
     let s = &mut out.surfaces[wing];
     let (old_length, old_area) = (spanwise_length_m(s), projected_area_m2(s));
     let n = s.sections.len();
+    if n < 2 {
+        return Err(field_error(
+            origin,
+            &format!("surfaces[{wing}].sections"),
+            format!("at least two sections, found {n}"),
+        ));
+    }
     let (inner, tip) = (s.sections[n - 2].clone(), s.sections[n - 1].clone());
     let dy = tip.leading_edge_m[1] - inner.leading_edge_m[1];
     if dy.is_nan() || dy <= 0.0 {

@@ -20,29 +20,20 @@ use soar_interchange::avl::{
 /// Runs an import command; exit 3 for bad input (the message names the file, option or field),
 /// 1 when the output cannot be written.
 pub(crate) fn command(command: ImportCommand) -> ExitCode {
-    match command {
-        ImportCommand::Avl(args) => match import_avl(&args) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(Failure::Input(message)) => {
-                eprintln!("soar: import avl: {message}");
-                ExitCode::from(super::EXIT_CONFIG)
-            }
-            Err(Failure::Output(message)) => {
-                eprintln!("soar: import avl: {message}");
-                ExitCode::from(super::EXIT_RUNTIME)
-            }
-        },
-        ImportCommand::Geometry(args) => match import_geometry(&args) {
-            Ok(()) => ExitCode::SUCCESS,
-            Err(Failure::Input(message)) => {
-                eprintln!("soar: import geometry: {message}");
-                ExitCode::from(super::EXIT_CONFIG)
-            }
-            Err(Failure::Output(message)) => {
-                eprintln!("soar: import geometry: {message}");
-                ExitCode::from(super::EXIT_RUNTIME)
-            }
-        },
+    let (name, result) = match command {
+        ImportCommand::Avl(args) => ("avl", import_avl(&args)),
+        ImportCommand::Geometry(args) => ("geometry", import_geometry(&args)),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::Input(message)) => {
+            eprintln!("soar: import {name}: {message}");
+            ExitCode::from(super::EXIT_CONFIG)
+        }
+        Err(Failure::Output(message)) => {
+            eprintln!("soar: import {name}: {message}");
+            ExitCode::from(super::EXIT_RUNTIME)
+        }
     }
 }
 
@@ -176,18 +167,7 @@ fn import_avl(args: &AvlArgs) -> Result<(), Failure> {
         |n| n.to_string_lossy().into_owned(),
     );
     let out = convert_to_airframe(&avl, &origin, &inputs).map_err(input)?;
-    if args.out.exists() && !args.force {
-        return Err(input(format!(
-            "{} exists; pass --force to overwrite it",
-            args.out.display()
-        )));
-    }
-    if let Some(parent) = args.out.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(parent)
-            .map_err(|e| Failure::Output(format!("{}: {e}", parent.display())))?;
-    }
-    std::fs::write(&args.out, &out.text)
-        .map_err(|e| Failure::Output(format!("{}: cannot write: {e}", args.out.display())))?;
+    write_output(&args.out, args.force, &out.text)?;
     for warning in &out.warnings {
         eprintln!("soar: import avl: note: {warning}");
     }
