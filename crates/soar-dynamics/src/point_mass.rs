@@ -112,13 +112,8 @@ impl PointMassState {
     /// Unit vectors `(e_V, e_γ, e_ψ)` of the wind axes before bank, NED.
     #[inline]
     pub fn wind_axes(&self) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let (sg, cg) = self.flight_path_rad.sin_cos();
-        let (sp, cp) = self.heading_rad.sin_cos();
-        (
-            Vector3::new(cg * cp, cg * sp, -sg),
-            Vector3::new(-sg * cp, -sg * sp, -cg),
-            Vector3::new(-sp, cp, 0.0),
-        )
+        let axes = PathAxes::of(self);
+        (axes.e_v, axes.e_g, axes.e_p)
     }
 
     /// Air-relative velocity `V·e_V`, NED, m/s.
@@ -237,6 +232,36 @@ struct PointMassLoads {
     thrust_n: f64,
     bank_rad: f64,
     wind_rate_ned_mps2: Vector3<f64>,
+    axes: PathAxes,
+}
+
+/// The wind axes of a state with the sine and cosine of γ they came from: one `sin_cos` of γ
+/// and one of ψ per derivative evaluation, shared by the air data, the loads and the rates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct PathAxes {
+    sin_gamma: f64,
+    cos_gamma: f64,
+    /// Along the air-relative velocity.
+    e_v: Vector3<f64>,
+    /// Normal to it in the vertical plane, pointing "up" for γ = 0 (−z).
+    e_g: Vector3<f64>,
+    /// Horizontal, to the right of the heading.
+    e_p: Vector3<f64>,
+}
+
+impl PathAxes {
+    #[inline]
+    fn of(state: &PointMassState) -> Self {
+        let (sg, cg) = state.flight_path_rad.sin_cos();
+        let (sp, cp) = state.heading_rad.sin_cos();
+        Self {
+            sin_gamma: sg,
+            cos_gamma: cg,
+            e_v: Vector3::new(cg * cp, cg * sp, -sg),
+            e_g: Vector3::new(-sg * cp, -sg * sp, -cg),
+            e_p: Vector3::new(-sp, cp, 0.0),
+        }
+    }
 }
 
 impl PointMassModel {
@@ -327,12 +352,13 @@ impl PointMassModel {
         &self,
         time_s: f64,
         state: &PointMassState,
+        axes: &PathAxes,
         env: &Environment<'_, A, W>,
     ) -> (WindSample, f64, f64, f64, Vector3<f64>) {
         let h = height_m(&state.position_ned_m);
         let atm = env.atmosphere.state(h);
         let wind = env.wind.sample(&state.position_ned_m, time_s);
-        let v_earth = state.velocity_air_ned_mps() + wind.velocity_ned_mps;
+        let v_earth = axes.e_v * state.airspeed_mps + wind.velocity_ned_mps;
         let wind_rate = wind.time_rate_ned_mps2 + wind.jacobian_ned_per_s * v_earth;
         (
             wind,
@@ -351,7 +377,8 @@ impl PointMassModel {
         controls: &PointMassControls,
         env: &Environment<'_, A, W>,
     ) -> PointMassLoads {
-        let (wind, rho, a, g, wind_rate) = self.air(time_s, state, env);
+        let axes = PathAxes::of(state);
+        let (wind, rho, a, g, wind_rate) = self.air(time_s, state, &axes, env);
         let v = state.airspeed_mps;
         let qs = 0.5 * rho * v * v * self.area_m2;
         let cl = clamp_or_zero(
@@ -377,6 +404,7 @@ impl PointMassModel {
             thrust_n: self.clamp_thrust(controls.thrust_n, v, rho),
             bank_rad,
             wind_rate_ned_mps2: wind_rate,
+            axes,
         }
     }
 
@@ -387,10 +415,15 @@ impl PointMassModel {
         state: &PointMassState,
         loads: &PointMassLoads,
     ) -> (Vector3<f64>, f64, f64, f64) {
-        let (e_v, e_g, e_p) = state.wind_axes();
+        let PathAxes {
+            sin_gamma: sg,
+            cos_gamma: cg,
+            e_v,
+            e_g,
+            e_p,
+        } = loads.axes;
         let m = self.mass_kg;
         let g = loads.gravity_mps2;
-        let (sg, cg) = state.flight_path_rad.sin_cos();
         let (smu, cmu) = loads.bank_rad.sin_cos();
         let wr = loads.wind_rate_ned_mps2;
         let v = state.airspeed_mps;
@@ -433,12 +466,25 @@ impl PointMassModel {
             flight_path_rad: schedule.flight_path_rad,
             heading_rad: schedule.heading_rad,
         };
-        let (wind, rho, a, g, wr) = self.air(time_s, &state, env);
-        let (_, e_g, e_p) = state.wind_axes();
+        self.solve_scheduled_loads(time_s, &state, schedule, env).0
+    }
+
+    /// [`Self::solve_scheduled`] at a state whose γ and ψ are the schedule's, with the loads it
+    /// implies (one atmosphere and wind sample for both).
+    #[inline]
+    fn solve_scheduled_loads<A: Atmosphere + ?Sized, W: WindField + ?Sized>(
+        &self,
+        time_s: f64,
+        state: &PointMassState,
+        schedule: &InverseModeAngles,
+        env: &Environment<'_, A, W>,
+    ) -> (ScheduledSolution, PointMassLoads) {
+        let axes = PathAxes::of(state);
+        let (wind, rho, a, g, wr) = self.air(time_s, state, &axes, env);
+        let (e_g, e_p) = (axes.e_g, axes.e_p);
         let m = self.mass_kg;
-        let v = airspeed_mps;
-        // cos γ from e_γ = (−sinγ·cosψ, −sinγ·sinψ, −cosγ): the same value, without another cos.
-        let cg = -e_g.z;
+        let v = state.airspeed_mps;
+        let cg = axes.cos_gamma;
         let vertical = m * (v * schedule.flight_path_rate_radps + g * cg + wr.dot(&e_g));
         let lateral = m * (v * cg * schedule.heading_rate_radps + wr.dot(&e_p));
         let lift_n = vertical.hypot(lateral);
@@ -474,9 +520,10 @@ impl PointMassModel {
             thrust_n,
             bank_rad,
             wind_rate_ned_mps2: wr,
+            axes,
         };
-        let (_, v_dot, _, _) = self.rates(&state, &loads);
-        ScheduledSolution {
+        let (_, v_dot, _, _) = self.rates(state, &loads);
+        let solution = ScheduledSolution {
             lift_n,
             load_factor: lift_n / (m * g),
             bank_rad,
@@ -487,7 +534,8 @@ impl PointMassModel {
             airspeed_rate_mps2: v_dot,
             within_lift_limits: within,
             controls,
-        }
+        };
+        (solution, loads)
     }
 
     fn power_from_loads(&self, state: &PointMassState, loads: &PointMassLoads) -> PowerBudget {
@@ -496,7 +544,7 @@ impl PointMassModel {
             drag_power_w: -loads.drag_n * v,
             thrust_power_w: loads.thrust_n * v,
             wind_gradient_power_w: -self.mass_kg
-                * state.velocity_air_ned_mps().dot(&loads.wind_rate_ned_mps2),
+                * (loads.axes.e_v * v).dot(&loads.wind_rate_ned_mps2),
             wind_vertical_power_w: -self.mass_kg
                 * loads.gravity_mps2
                 * loads.wind.velocity_ned_mps.z,
@@ -512,9 +560,9 @@ impl PointMassModel {
     ) -> FlightSnapshot {
         let (_, _, gamma_dot, psi_dot) = self.rates(state, loads);
         let v = state.airspeed_mps;
-        let v_air = state.velocity_air_ned_mps();
+        let v_air = loads.axes.e_v * v;
         let v_earth = v_air + loads.wind.velocity_ned_mps;
-        let (sg, cg) = state.flight_path_rad.sin_cos();
+        let (sg, cg) = (loads.axes.sin_gamma, loads.axes.cos_gamma);
         let (smu, cmu) = loads.bank_rad.sin_cos();
         // Wind-axis rates from the 3-2-1 kinematics with φ = μ, θ = γ and μ̇ = 0.
         let rates = Vector3::new(
@@ -714,27 +762,10 @@ impl ScheduledPointMass<'_> {
         rates: &ScheduledRates,
         env: &Environment<'_, A, W>,
     ) -> PointMassLoads {
-        let s = self.model.solve_scheduled(
-            time_s,
-            &state.position_ned_m,
-            state.airspeed_mps,
-            &Self::schedule(state, rates),
-            env,
-        );
-        let (wind, rho, a, g, wr) = self.model.air(time_s, state, env);
-        PointMassLoads {
-            wind,
-            density_kg_m3: rho,
-            speed_of_sound_mps: a,
-            gravity_mps2: g,
-            cl: s.lift_coefficient,
-            cd: s.drag_coefficient,
-            lift_n: s.lift_n,
-            drag_n: s.drag_n,
-            thrust_n: s.controls.thrust_n,
-            bank_rad: s.bank_rad,
-            wind_rate_ned_mps2: wr,
-        }
+        // The state's γ and ψ are the schedule's: the solution's loads are the state's.
+        self.model
+            .solve_scheduled_loads(time_s, state, &Self::schedule(state, rates), env)
+            .1
     }
 }
 
