@@ -62,6 +62,24 @@ pub trait Dynamics {
         env: &Environment<'_, A, W>,
     ) -> FlightSnapshot;
 
+    /// The snapshot of the instant of `observed` — a snapshot of this model at `time_s` and
+    /// `state` under any controls — under new `controls`: what a closed loop records once its
+    /// controller has set them. The result equals `snapshot(time_s, state, controls, env)` bit
+    /// for bit. The default evaluates that afresh; a model whose air data and attitude do not
+    /// depend on the controls overrides it to evaluate only what the controls change (the 6-DoF
+    /// model: its atmosphere, wind, α, β and Euler angles are the state's).
+    fn snapshot_with_controls<A: Atmosphere + ?Sized, W: WindField + ?Sized>(
+        &self,
+        observed: &FlightSnapshot,
+        time_s: f64,
+        state: &Self::State,
+        controls: &Self::Controls,
+        env: &Environment<'_, A, W>,
+    ) -> FlightSnapshot {
+        let _ = observed;
+        self.snapshot(time_s, state, controls, env)
+    }
+
     /// The position of a state, NED, m, with which [`propagate_across_wind_jumps`] finds where a
     /// flight crosses a discontinuity of the wind. The default, `None`, leaves a model's
     /// crossings to its integrator (no location, no jump map); every model of this crate gives

@@ -207,6 +207,20 @@ impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
     ) -> RigidBodyLoads {
         let r = state.attitude_body_to_ned.to_rotation_matrix().into_inner();
         let air = air_data_with_rotation(time_s, state, env, &r);
+        self.loads_in_air(state, controls, env, air, r)
+    }
+
+    /// Forces and moments at a state whose air data (a function of the state alone) are `air`
+    /// and whose body→NED rotation is `r`.
+    #[inline]
+    fn loads_in_air<At: Atmosphere + ?Sized, W: WindField + ?Sized>(
+        &self,
+        state: &RigidBodyState,
+        controls: &SurfaceControls,
+        env: &Environment<'_, At, W>,
+        air: AirData,
+        r: Matrix3<f64>,
+    ) -> RigidBodyLoads {
         let h = state.height_m();
         let mut coefficients = AeroCoefficients::default();
         let mut force = Vector3::zeros();
@@ -449,32 +463,11 @@ impl<A: AeroModel, P: Propulsion> Dynamics for Airframe<A, P> {
         env: &Environment<'_, At, W>,
     ) -> FlightSnapshot {
         let loads = self.loads(time_s, state, controls, env);
-        let weight = self.mass.mass_kg * loads.gravity_mps2;
-        let geometry_area = if loads.air.airspeed_mps > MIN_AERO_AIRSPEED_MPS {
-            self.aero.reference_geometry(controls.wingspan_m).area_m2
-        } else {
-            0.0
-        };
-        let lift_n = loads.air.dynamic_pressure_pa * geometry_area * loads.coefficients.lift;
         let (gamma, psi) = flight_path_and_heading(&loads.air.velocity_air_ned_mps);
-        FlightSnapshot {
-            time_s,
-            position_ned_m: state.position_ned_m,
-            height_m: state.height_m(),
-            velocity_ned_mps: state.velocity_ned_mps,
-            ground_speed_mps: state.velocity_ned_mps.norm(),
+        let attitude = StateAttitude {
             euler: state.euler(),
-            rates_body_radps: state.rates_body_radps,
-            air: loads.air,
             flight_path_air_rad: gamma,
             heading_air_rad: psi,
-            lift_coefficient: loads.coefficients.lift,
-            drag_coefficient: loads.coefficients.drag,
-            load_factor: (loads.aero_force_body_n + Vector3::new(loads.thrust_n, 0.0, 0.0)).norm()
-                / weight,
-            load_factor_lift: lift_n / weight,
-            load_factor_body_z: -(loads.aero_force_body_n.z) / weight,
-            thrust_n: loads.thrust_n,
             energy: energy_state(
                 &env.gravity,
                 self.mass.mass_kg,
@@ -482,7 +475,76 @@ impl<A: AeroModel, P: Propulsion> Dynamics for Airframe<A, P> {
                 loads.air.airspeed_mps,
                 state.velocity_ned_mps.norm(),
             ),
-            power: self.power_from_loads(&loads),
+        };
+        self.snapshot_from_loads(time_s, state, controls, &loads, &attitude)
+    }
+
+    /// The air data, attitude and energy of `observed` are the state's, whatever the controls:
+    /// only the coefficients, forces and power are evaluated again.
+    fn snapshot_with_controls<At: Atmosphere + ?Sized, W: WindField + ?Sized>(
+        &self,
+        observed: &FlightSnapshot,
+        time_s: f64,
+        state: &RigidBodyState,
+        controls: &SurfaceControls,
+        env: &Environment<'_, At, W>,
+    ) -> FlightSnapshot {
+        let r = state.attitude_body_to_ned.to_rotation_matrix().into_inner();
+        let loads = self.loads_in_air(state, controls, env, observed.air, r);
+        let attitude = StateAttitude {
+            euler: observed.euler,
+            flight_path_air_rad: observed.flight_path_air_rad,
+            heading_air_rad: observed.heading_air_rad,
+            energy: observed.energy,
+        };
+        self.snapshot_from_loads(time_s, state, controls, &loads, &attitude)
+    }
+}
+
+/// The parts of a 6-DoF snapshot that depend on the state alone.
+struct StateAttitude {
+    euler: EulerAngles,
+    flight_path_air_rad: f64,
+    heading_air_rad: f64,
+    energy: EnergyState,
+}
+
+impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
+    fn snapshot_from_loads(
+        &self,
+        time_s: f64,
+        state: &RigidBodyState,
+        controls: &SurfaceControls,
+        loads: &RigidBodyLoads,
+        attitude: &StateAttitude,
+    ) -> FlightSnapshot {
+        let weight = self.mass.mass_kg * loads.gravity_mps2;
+        let geometry_area = if loads.air.airspeed_mps > MIN_AERO_AIRSPEED_MPS {
+            self.aero.reference_geometry(controls.wingspan_m).area_m2
+        } else {
+            0.0
+        };
+        let lift_n = loads.air.dynamic_pressure_pa * geometry_area * loads.coefficients.lift;
+        FlightSnapshot {
+            time_s,
+            position_ned_m: state.position_ned_m,
+            height_m: state.height_m(),
+            velocity_ned_mps: state.velocity_ned_mps,
+            ground_speed_mps: state.velocity_ned_mps.norm(),
+            euler: attitude.euler,
+            rates_body_radps: state.rates_body_radps,
+            air: loads.air,
+            flight_path_air_rad: attitude.flight_path_air_rad,
+            heading_air_rad: attitude.heading_air_rad,
+            lift_coefficient: loads.coefficients.lift,
+            drag_coefficient: loads.coefficients.drag,
+            load_factor: (loads.aero_force_body_n + Vector3::new(loads.thrust_n, 0.0, 0.0)).norm()
+                / weight,
+            load_factor_lift: lift_n / weight,
+            load_factor_body_z: -(loads.aero_force_body_n.z) / weight,
+            thrust_n: loads.thrust_n,
+            energy: attitude.energy,
+            power: self.power_from_loads(loads),
         }
     }
 }

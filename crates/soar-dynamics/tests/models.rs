@@ -377,3 +377,37 @@ fn models_run_with_dynamically_dispatched_environments() {
             > 19.0
     );
 }
+
+#[test]
+fn a_snapshot_under_new_controls_equals_a_fresh_one_bit_for_bit() {
+    // The closed loop records the instant under the controls its controller just set by reusing
+    // the state's half of the observation (`snapshot_with_controls`); that must be exactly the
+    // fresh snapshot, for a linear model and for a table model that reads the bank angle.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../aircraft-data");
+    let isa = soar_atmosphere::Isa1976::standard();
+    let wind = AffineWind {
+        base_ned_mps: Vector3::new(-3.0, 1.0, 0.2),
+        jacobian_ned_per_s: nalgebra::Matrix3::new(0.0, 0.0, 0.08, 0.0, 0.0, -0.03, 0.0, 0.0, 0.0),
+        time_rate_ned_mps2: Vector3::new(0.01, 0.0, 0.0),
+    };
+    let env = Environment::new(&isa, &wind, GravityModel::default());
+    for name in ["albatross-uav.ron", "thesis-uav.ron"] {
+        let model = SixDofModel::from_airframe(&load_airframe(&dir.join(name)).unwrap()).unwrap();
+        let state = soar_dynamics::RigidBodyState {
+            position_ned_m: Vector3::new(12.0, -4.0, -35.0),
+            velocity_ned_mps: Vector3::new(17.0, 6.0, 2.5),
+            attitude_body_to_ned: nalgebra::UnitQuaternion::from_euler_angles(0.6, -0.2, 0.4),
+            rates_body_radps: Vector3::new(0.3, -0.1, 0.2),
+        };
+        let old = soar_dynamics::SurfaceControls::default();
+        let mut new = old;
+        new.surfaces.elevator_rad = -0.05;
+        new.surfaces.aileron_rad = 0.08;
+        new.surfaces.rudder_rad = -0.02;
+        new.throttle = 0.7;
+        let observed = model.snapshot(2.5, &state, &old, &env);
+        let reused = model.snapshot_with_controls(&observed, 2.5, &state, &new, &env);
+        assert_eq!(reused, model.snapshot(2.5, &state, &new, &env), "{name}");
+        assert_ne!(reused.lift_coefficient, observed.lift_coefficient, "{name}");
+    }
+}

@@ -133,7 +133,9 @@ where
             let command = controller.update(&Observation::from_snapshot(&observed), period_s);
             let (new_controls, log) = convert(&command, &observed);
             controls = new_controls;
-            let snapshot = self.model.snapshot(time_s, &state, &controls, self.env);
+            let snapshot = self
+                .model
+                .snapshot_with_controls(&observed, time_s, &state, &controls, self.env);
             let is_last = time_s >= span.end_s - end_tolerance_s;
             let sample = LoopSample {
                 snapshot: &snapshot,
