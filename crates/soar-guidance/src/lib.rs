@@ -47,7 +47,8 @@ pub use spec::{
 pub use tabulated::{TabulatedPointMassControls, TabulatedPointMassSpec};
 pub use tracking::{
     CycleObjective, CycleRequest, CycleSource, CycleTracker, OptimalCycleSpec,
-    PointMassCycleTracker, ReferenceCycle, ReferenceSample, SixDofCycleTracker, SixDofLift,
+    PointMassCycleTracker, ReferenceCycle, ReferenceSample, SIX_DOF_ALPHA_MARGIN_DEG,
+    SixDofCycleTracker, SixDofLift,
 };
 pub use waypoint::{
     THESIS_CAPTURE_RADIUS_M, Waypoint, WaypointConfig, WaypointController, WaypointEnd,

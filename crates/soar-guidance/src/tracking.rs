@@ -356,6 +356,14 @@ impl TrackingGains {
     }
 }
 
+/// Default margin of the 6-DoF tracker's angle-of-attack command below the stall, degrees.
+/// Measured, not assumed: the thesis' Albatross UAV at the top of its optimal cycle (8.1 m/s,
+/// 75° bank, 0.5 g, where the elevator's authority is least) overshoots the commanded α by
+/// 2.1–2.2°; with a 1° margin it reached 11.6° against the 10.4° stall for about a second of every
+/// cycle. A 3° margin keeps it at 9.5°, and its weakest sustained wind is unchanged: still the
+/// optimizer's own minimum (docs/thesis-comparison.md).
+pub const SIX_DOF_ALPHA_MARGIN_DEG: f64 = 3.0;
+
 /// The optimal-cycle tracker as written in a scenario file (for either model).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -397,7 +405,8 @@ pub struct OptimalCycleSpec {
     /// at `bank_max_deg`. Not accepted for the point mass.
     #[serde(default)]
     pub autopilot: Option<AutopilotConfig>,
-    /// Angle-of-attack limit of the 6-DoF tracker, rad (`None`: 1° below the airframe's stall).
+    /// Angle-of-attack limit of the 6-DoF tracker, rad (`None`: [`SIX_DOF_ALPHA_MARGIN_DEG`]
+    /// below the airframe's stall).
     #[serde(default)]
     pub alpha_max_rad: Option<f64>,
     /// Controller period, s (default 0.02 s, 50 Hz).
@@ -852,7 +861,7 @@ impl SixDofCycleTracker {
         });
         let alpha_max_rad = spec
             .alpha_max_rad
-            .unwrap_or(lift.stall_alpha_rad - 1f64.to_radians());
+            .unwrap_or(lift.stall_alpha_rad - SIX_DOF_ALPHA_MARGIN_DEG.to_radians());
         finite("optimal_cycle.alpha_max_rad", alpha_max_rad)?;
         Ok(Self {
             tracker: CycleTracker::new(reference, spec, (-0.5, lift.cl_max), SIX_DOF_PREVIEW_S)?,

@@ -149,4 +149,20 @@ fn the_six_dof_tracker_sustains_the_thesis_uav_in_the_thesis_wind() {
     let first = s.cycles[0].energy_air_end_j;
     let last = s.cycles[s.cycles.len() - 1].energy_air_end_j;
     assert!(last > 0.98 * first, "{first} J -> {last} J");
+    // Not even a brief stall: the α command's default margin (3° below the stall) covers the
+    // overshoot at the slow top of each cycle (about 2°, measured).
+    let airframe = soar_aero::load_airframe(
+        &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../aircraft-data/albatross-uav.ron"),
+    )
+    .unwrap();
+    let stall_deg = airframe.aero_model().stall_alpha_rad().to_degrees();
+    let alpha_max_deg = result
+        .trajectory
+        .iter()
+        .map(|sample| sample.alpha_deg)
+        .fold(f64::NEG_INFINITY, f64::max);
+    assert!(
+        alpha_max_deg < stall_deg,
+        "α {alpha_max_deg}° against the stall's {stall_deg}°"
+    );
 }

@@ -167,8 +167,8 @@ fn thesis_rows(root: &Path, rows: &mut Vec<Row>) -> Result<(), ValidationError> 
             format!("{alpha_max:.2}°"),
             Some(alpha_max),
             alpha_max <= stall_deg,
-            "at the slow top of each cycle the pitch loop overshoots the commanded α by about \
-             2° (for less than the stop's 2 s)",
+            "at the slow top of each cycle the airframe overshoots the commanded α by about 2°: \
+             the default command stays 3° below the stall (SIX_DOF_ALPHA_MARGIN_DEG)",
         )
         .drift(1e-6),
     );
