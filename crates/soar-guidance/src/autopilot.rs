@@ -518,6 +518,20 @@ pub trait InnerLoop: Send + std::fmt::Debug {
 
     /// Forget all loop state.
     fn reset(&mut self);
+
+    /// Whether a throttle gives thrust: false for an airframe without propulsion, on which a
+    /// guidance law skips its powered phases. `true` unless the inner loop knows better (the
+    /// 6-DoF cascade does not see the airframe's propulsion).
+    fn has_propulsion(&self) -> bool {
+        true
+    }
+
+    /// The height (m) this inner loop loses pulling out of the present descent to level
+    /// flight, if it can predict it; `None` (the default) when it cannot, and a guidance law
+    /// then keeps its own lead.
+    fn pull_out_height_m(&self, _observation: &Observation) -> Option<f64> {
+        None
+    }
 }
 
 impl InnerLoop for Autopilot {

@@ -6,9 +6,9 @@
 //!
 //! | phase | heading target | vertical target | ends when |
 //! |---|---|---|---|
-//! | `powered` | climb heading | hold the height at engagement | `powered_duration_s` elapsed (14 s at 50 % in the thesis) |
-//! | `climb` | upwind + δ | flight path `climb_flight_path_rad` | height ≥ top (250 ft), or airspeed ≤ the turn threshold |
-//! | `upper_turn` | turn at the turn rate toward the dive heading | flight path `upper_turn_flight_path_rad` | heading within tolerance of the dive heading |
+//! | `powered` | climb heading | hold the height at engagement | `powered_duration_s` elapsed (14 s at 50 % in the thesis); skipped without propulsion |
+//! | `climb` | upwind + δ | flight path `climb_flight_path_rad` | height ≥ top (250 ft), or airspeed ≤ the turn threshold (and ≤ `upper_turn_speed_ratio` × its value at the climb's start) |
+//! | `upper_turn` | turn at the turn rate toward the dive heading | flight path `upper_turn_flight_path_rad` | heading within tolerance of the dive heading (or, sinking, the lower turn's start height: straight to `lower_turn`) |
 //! | `dive` | downwind − δ | flight path `dive_flight_path_rad` | height ≤ bottom (10 ft) + lead |
 //! | `lower_turn` | turn at the turn rate toward the climb heading | altitude `bottom` | heading within tolerance of the climb heading: one cycle |
 //!
@@ -27,7 +27,11 @@
 //! * The upper turn starts as airspeed falls to `stall_factor × V_stall` (or an absolute
 //!   `upper_turn_airspeed_mps`): "a 180° turn just as it begins to stall", with a margin.
 //! * The lower turn starts `lower_turn_lead_s` of sink rate above the bottom altitude, at least
-//!   `lower_turn_lead_min_m`, because the altitude loop approaches the bottom only asymptotically.
+//!   `lower_turn_lead_min_m`, because the altitude loop approaches the bottom only asymptotically,
+//!   and at least the height the inner loop predicts it loses pulling out
+//!   ([`InnerLoop::pull_out_height_m`]; the point-mass autopilot's, the 6-DoF cascade has none).
+//! * Without propulsion ([`InnerLoop::has_propulsion`]) there is no powered phase: the run starts
+//!   in the climb, which hands over to the upper turn at once when it is already slow.
 
 use serde::{Deserialize, Serialize};
 
@@ -106,7 +110,18 @@ pub struct CycleConfig {
     pub stall_factor: f64,
     /// Absolute upper-turn airspeed threshold (m/s); overrides `stall_factor` when given.
     pub upper_turn_airspeed_mps: Option<f64>,
-    /// Duration of the powered phase (s); ~14 s in Joseph (2021) §4.1. 0 skips it.
+    /// The climb goes on at least until the airspeed has fallen to this fraction of its value
+    /// at the start of the climb, even below the threshold above (never below
+    /// `MIN_STALL_FACTOR` × the stall speed): a small, slow cycle still converts `1 − r²` of its
+    /// kinetic energy into height instead of turning at the bottom. Assumed 0.7, because on the
+    /// 6-DoF albatross UAV in the thesis' wind the climb runs from 29.8 to 18.7 m/s (0.63,
+    /// ended by the 1.6 V_s threshold, which this leaves alone), while on the point-mass
+    /// wandering albatross in Sachs' shear a 1.6 V_s threshold (18.9 m/s) is at or above the
+    /// airspeed at the start of the climb (19–22 m/s), so the climb ended as it began.
+    /// 0 disables it.
+    pub upper_turn_speed_ratio: f64,
+    /// Duration of the powered phase (s); ~14 s in Joseph (2021) §4.1. 0 skips it, and so does
+    /// an inner loop without propulsion ([`InnerLoop::has_propulsion`]).
     pub powered_duration_s: f64,
     /// Throttle of the powered phase; 50 % in Joseph (2021) §4.1.
     pub powered_throttle: f64,
@@ -174,6 +189,7 @@ impl Default for CycleConfig {
             dive_flight_path_rad: -26f64.to_radians(),
             stall_factor: 1.6,
             upper_turn_airspeed_mps: None,
+            upper_turn_speed_ratio: 0.7,
             powered_duration_s: 14.0,
             powered_throttle: 0.5,
             progress_heading_offset_rad: 39f64.to_radians(),
@@ -194,6 +210,12 @@ impl Default for CycleConfig {
         }
     }
 }
+
+/// The lowest multiple of the stall speed [`CycleConfig::upper_turn_speed_ratio`] may lower the
+/// upper-turn threshold to; assumed 1.1, because the point-mass autopilot's C_L cap
+/// (0.77 C_L,max) holds 1 g down to 1.14 V_s and the upper turn is flown at 0.75–0.9 g, so the
+/// turn still has lift to turn with.
+pub const MIN_STALL_FACTOR: f64 = 1.1;
 
 /// The cascade of [`AutopilotConfig::default`] with the two limits that bound the cycle's turns
 /// raised: the turn-rate saturator to the cycle's 70°/s (see [`CycleConfig::turn_rate_radps`];
@@ -289,6 +311,13 @@ impl CycleConfig {
             PI,
             "in [0, π]",
         )?;
+        in_range(
+            &f("upper_turn_speed_ratio"),
+            self.upper_turn_speed_ratio,
+            0.0,
+            1.0,
+            "in [0, 1]",
+        )?;
         non_negative(&f("lower_turn_lead_s"), self.lower_turn_lead_s)?;
         non_negative(&f("lower_turn_lead_min_m"), self.lower_turn_lead_min_m)?;
         finite(&f("calm_upwind_heading_rad"), self.calm_upwind_heading_rad)?;
@@ -320,6 +349,10 @@ impl CycleConfig {
 pub struct DsCycleController<L: InnerLoop = Autopilot> {
     config: CycleConfig,
     upper_turn_airspeed_mps: f64,
+    /// The lowest upper-turn threshold the speed ratio may set (m/s).
+    upper_turn_floor_mps: f64,
+    /// Airspeed at the start of the present climb (m/s).
+    climb_start_airspeed_mps: Option<f64>,
     autopilot: L,
     phase: CyclePhase,
     cycle_count: u32,
@@ -348,10 +381,16 @@ impl<L: InnerLoop> DsCycleController<L> {
         inner: L,
     ) -> Result<Self> {
         let upper_turn_airspeed_mps = config.validate(stall_speed_mps)?;
+        let phase = initial_phase(&config, inner.has_propulsion());
+        let upper_turn_floor_mps = stall_speed_mps.map_or(upper_turn_airspeed_mps, |stall| {
+            upper_turn_airspeed_mps.min(MIN_STALL_FACTOR * stall)
+        });
         Ok(Self {
             autopilot: inner,
             upper_turn_airspeed_mps,
-            phase: initial_phase(&config),
+            upper_turn_floor_mps,
+            climb_start_airspeed_mps: None,
+            phase,
             cycle_count: 0,
             start_time_s: None,
             powered_altitude_m: 0.0,
@@ -412,6 +451,18 @@ impl<L: InnerLoop> DsCycleController<L> {
         remaining < self.config.turn_tolerance_rad || remaining > 1.5 * PI
     }
 
+    /// Height above the bottom altitude at which the lower turn starts (m): the sink rate times
+    /// `lower_turn_lead_s`, at least `lower_turn_lead_min_m`, and at least the height the inner
+    /// loop predicts it loses pulling out of the present descent
+    /// ([`InnerLoop::pull_out_height_m`]).
+    fn lower_turn_lead_m(&self, o: &Observation) -> f64 {
+        let c = &self.config;
+        let pull_out = self.autopilot.pull_out_height_m(o).unwrap_or(0.0);
+        (c.lower_turn_lead_s * o.climb_rate_mps().min(0.0).abs())
+            .max(c.lower_turn_lead_min_m)
+            .max(pull_out)
+    }
+
     /// Advance the phase machine at most one transition.
     fn step_phase(&mut self, o: &Observation) {
         let c = &self.config;
@@ -421,9 +472,25 @@ impl<L: InnerLoop> DsCycleController<L> {
                 let start = self.start_time_s.unwrap_or(o.time_s);
                 (o.time_s - start >= c.powered_duration_s).then_some(CyclePhase::Climb)
             }
-            CyclePhase::Climb => (h >= c.top_altitude_m
-                || o.airspeed_mps <= self.upper_turn_airspeed_mps)
-                .then_some(CyclePhase::UpperTurn),
+            CyclePhase::Climb => {
+                let start = *self.climb_start_airspeed_mps.get_or_insert(o.airspeed_mps);
+                let threshold = if c.upper_turn_speed_ratio > 0.0 {
+                    let ratio = (c.upper_turn_speed_ratio * start).max(self.upper_turn_floor_mps);
+                    self.upper_turn_airspeed_mps.min(ratio)
+                } else {
+                    self.upper_turn_airspeed_mps
+                };
+                (h >= c.top_altitude_m || o.airspeed_mps <= threshold)
+                    .then_some(CyclePhase::UpperTurn)
+            }
+            // An upper turn that sinks to the lower turn's start height (a low top, a steep
+            // push-over) hands over to the lower turn at once: the floor comes first.
+            CyclePhase::UpperTurn
+                if o.climb_rate_mps() < 0.0
+                    && h <= c.bottom_altitude_m + self.lower_turn_lead_m(o) =>
+            {
+                Some(CyclePhase::LowerTurn)
+            }
             CyclePhase::UpperTurn => self
                 .turn_done(
                     o.heading_air_rad,
@@ -431,11 +498,8 @@ impl<L: InnerLoop> DsCycleController<L> {
                     self.upper_turn_sign(),
                 )
                 .then_some(CyclePhase::Dive),
-            CyclePhase::Dive => {
-                let lead = (c.lower_turn_lead_s * o.climb_rate_mps().min(0.0).abs())
-                    .max(c.lower_turn_lead_min_m);
-                (h <= c.bottom_altitude_m + lead).then_some(CyclePhase::LowerTurn)
-            }
+            CyclePhase::Dive => (h <= c.bottom_altitude_m + self.lower_turn_lead_m(o))
+                .then_some(CyclePhase::LowerTurn),
             CyclePhase::LowerTurn => self
                 .turn_done(
                     o.heading_air_rad,
@@ -445,6 +509,7 @@ impl<L: InnerLoop> DsCycleController<L> {
                 .then_some(CyclePhase::Climb),
         };
         if let Some(next) = next {
+            self.climb_start_airspeed_mps = None;
             if self.phase == CyclePhase::LowerTurn {
                 self.cycle_count = self.cycle_count.saturating_add(1);
             }
@@ -538,13 +603,16 @@ impl<L: InnerLoop> DsCycleController<L> {
     }
 }
 
-fn initial_phase(config: &CycleConfig) -> CyclePhase {
-    if let Some(phase) = config.initial_phase {
-        phase
-    } else if config.powered_duration_s > 0.0 {
-        CyclePhase::Powered
-    } else {
-        CyclePhase::Climb
+/// The phase a run starts in: `initial_phase`, else `Powered` when there is a powered phase;
+/// without propulsion the powered phase is skipped (the climb instead): flown unpowered it is
+/// an altitude hold that bleeds energy (measured on the wandering albatross: 2756 → 1802 J and
+/// 7.5 m lost in the 14 s, then ground contact in the first dive).
+fn initial_phase(config: &CycleConfig, has_propulsion: bool) -> CyclePhase {
+    match config.initial_phase {
+        Some(CyclePhase::Powered) | None if !has_propulsion => CyclePhase::Climb,
+        Some(phase) => phase,
+        None if config.powered_duration_s > 0.0 => CyclePhase::Powered,
+        None => CyclePhase::Climb,
     }
 }
 
@@ -572,8 +640,9 @@ impl<L: InnerLoop> Controller for DsCycleController<L> {
 
     fn reset(&mut self) {
         self.autopilot.reset();
-        self.phase = initial_phase(&self.config);
+        self.phase = initial_phase(&self.config, self.autopilot.has_propulsion());
         self.cycle_count = 0;
+        self.climb_start_airspeed_mps = None;
         self.start_time_s = None;
         self.powered_altitude_m = 0.0;
         self.upwind_heading_rad = self.config.calm_upwind_heading_rad;
@@ -603,6 +672,7 @@ mod tests {
     fn cfg() -> CycleConfig {
         CycleConfig {
             stall_factor: 1.25,
+            upper_turn_speed_ratio: 0.0,
             progress_heading_offset_rad: 20f64.to_radians(),
             dive_flight_path_rad: -15f64.to_radians(),
             ..CycleConfig::default()
@@ -718,6 +788,40 @@ mod tests {
         assert_eq!(c.phase(), CyclePhase::LowerTurn);
         assert_eq!(c.status().target_altitude_m, None);
         assert!((gamma(&c) - c.config().climb_flight_path_rad).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_slow_climb_goes_on_to_its_speed_ratio_and_the_floor_hands_over_early() {
+        let config = CycleConfig {
+            powered_duration_s: 0.0,
+            upper_turn_speed_ratio: 0.7,
+            stall_factor: 1.6,
+            ..cfg()
+        };
+        // V_s 12 m/s: the threshold 19.2 m/s is above the 20 m/s at the start of the climb …
+        let mut c = DsCycleController::new(config, Some(12.0)).unwrap();
+        c.update(&obs(0.0, 10.0, 20.0, 110.0), 0.02);
+        assert_eq!(c.phase(), CyclePhase::Climb);
+        // … so the climb goes on below it, to 0.7 · 20 = 14 m/s …
+        c.update(&obs(1.0, 20.0, 14.5, 110.0), 0.02);
+        assert_eq!(c.phase(), CyclePhase::Climb);
+        c.update(&obs(2.0, 25.0, 13.9, 110.0), 0.02);
+        assert_eq!(c.phase(), CyclePhase::UpperTurn);
+        // … but never below 1.1 V_s = 13.2 m/s: a climb from 16 m/s turns at 13.2, not 11.2.
+        let mut c = DsCycleController::new(config, Some(12.0)).unwrap();
+        c.update(&obs(0.0, 10.0, 16.0, 110.0), 0.02);
+        c.update(&obs(1.0, 14.0, 13.3, 110.0), 0.02);
+        assert_eq!(c.phase(), CyclePhase::Climb);
+        c.update(&obs(2.0, 15.0, 13.1, 110.0), 0.02);
+        assert_eq!(c.phase(), CyclePhase::UpperTurn);
+        // An upper turn that falls to the lower turn's start (3.05 m + the 1.3-m lead) hands
+        // over to the lower turn before it has reached the dive heading.
+        let mut low = obs(3.0, 4.0, 15.0, 150.0);
+        c.update(&low, 0.02);
+        assert_eq!(c.phase(), CyclePhase::UpperTurn, "level: no hand-over");
+        low.velocity_ned_mps.z = 3.0;
+        c.update(&low, 0.02);
+        assert_eq!(c.phase(), CyclePhase::LowerTurn, "sinking: the lower turn");
     }
 
     #[test]

@@ -283,7 +283,7 @@ impl PointMassControllerSpec {
                     reference,
                     s,
                     (airframe.cl_min, airframe.cl_max),
-                    airframe.max_thrust_n,
+                    airframe.propulsion,
                 )?)
             }
         })
@@ -513,7 +513,7 @@ mod tests {
             wing_area_m2: 1.08,
             cl_min: -0.8,
             cl_max: 1.3,
-            max_thrust_n: 0.0,
+            propulsion: soar_dynamics::AnyPropulsion::None,
         };
         let with = BuildContext {
             point_mass: Some(airframe),
@@ -529,5 +529,50 @@ mod tests {
             bad.build(&ctx).unwrap_err().to_string(),
             "fixed.thrust_n: expected a finite number >= 0, got -3"
         );
+    }
+
+    /// The point-mass cycle's powered phase flies the propulsion's thrust, and a glider skips
+    /// it.
+    #[test]
+    fn the_point_mass_powered_phase_has_thrust_or_is_skipped() {
+        let glider = PointMassAirframe {
+            mass_kg: 11.8,
+            wing_area_m2: 1.08,
+            cl_min: -0.8,
+            cl_max: 1.3,
+            propulsion: soar_dynamics::AnyPropulsion::None,
+        };
+        // aircraft-data/albatross-uav.ron: 600 W shaft power, 40 N static thrust.
+        let motor = soar_dynamics::PowerOverAirspeed::new(600.0, 40.0).unwrap();
+        let powered = PointMassAirframe {
+            propulsion: soar_dynamics::AnyPropulsion::PowerOverAirspeed(motor),
+            ..glider
+        };
+        let spec: PointMassControllerSpec = ron::from_str("DynamicSoaring(())").unwrap();
+        let o = Observation::level(0.0, 20.0, 20.0);
+        let build = |airframe| {
+            spec.build(&BuildContext {
+                point_mass: Some(airframe),
+                stall_speed_mps: Some(11.6),
+                ..BuildContext::default()
+            })
+            .unwrap()
+        };
+        let mut c = build(powered);
+        assert_eq!(c.status().phase, "powered");
+        let PointMassCommand::Direct(u) = c.update(&o, 0.02) else {
+            panic!("forward mode")
+        };
+        assert_eq!(c.status().phase, "powered");
+        // The thesis' 50 % at 20 m/s: T = 0.5 · 600 W / 20 m/s = 15 N (below the 40 N cap).
+        assert!((u.thrust_n - 15.0).abs() < 1e-12, "{u:?}");
+        let mut c = build(glider);
+        assert_eq!(c.status().phase, "climb", "no propulsion: no powered phase");
+        let PointMassCommand::Direct(u) = c.update(&o, 0.02) else {
+            panic!("forward mode")
+        };
+        assert_eq!((c.status().phase, u.thrust_n), ("climb", 0.0));
+        c.reset();
+        assert_eq!(c.status().phase, "climb");
     }
 }

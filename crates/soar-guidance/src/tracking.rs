@@ -66,7 +66,7 @@ use crate::error::{GuidanceError, Result, finite, in_range, positive};
 use crate::observation::{Observation, STANDARD_GRAVITY_MPS2};
 use crate::pid::wrap_pi;
 use crate::{Autopilot, Controller, ControllerStatus, PointMassCommand, SurfaceCommand};
-use soar_dynamics::PointMassControls;
+use soar_dynamics::{AnyPropulsion, PointMassControls, Propulsion};
 
 /// Which optimal cycle the tracker flies (soar-trajopt's objectives).
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -722,13 +722,13 @@ impl CycleTracker {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointMassCycleTracker {
     tracker: CycleTracker,
-    max_thrust_n: f64,
+    propulsion: AnyPropulsion,
     period_s: f64,
 }
 
 impl PointMassCycleTracker {
-    /// Builds the tracker for a point mass whose polar allows `cl_min..=cl_max` and whose full
-    /// throttle gives `max_thrust_n`.
+    /// Builds the tracker for a point mass whose polar allows `cl_min..=cl_max` and whose
+    /// throttle is flown as `propulsion`'s thrust at the present airspeed and density.
     ///
     /// # Errors
     /// An invalid spec, or an `autopilot` section (the point mass has no inner loops).
@@ -736,7 +736,7 @@ impl PointMassCycleTracker {
         reference: ReferenceCycle,
         spec: &OptimalCycleSpec,
         lift_range: (f64, f64),
-        max_thrust_n: f64,
+        propulsion: AnyPropulsion,
     ) -> Result<Self> {
         if spec.autopilot.is_some() || spec.alpha_max_rad.is_some() {
             return Err(GuidanceError::Inconsistent {
@@ -748,7 +748,7 @@ impl PointMassCycleTracker {
         }
         Ok(Self {
             tracker: CycleTracker::new(reference, spec, lift_range, 0.0)?,
-            max_thrust_n,
+            propulsion,
             period_s: spec.period_s,
         })
     }
@@ -767,7 +767,11 @@ impl Controller for PointMassCycleTracker {
         PointMassCommand::Direct(PointMassControls {
             lift_coefficient: c.lift_coefficient,
             bank_rad: c.bank_rad,
-            thrust_n: c.throttle * self.max_thrust_n,
+            thrust_n: self.propulsion.thrust_n(
+                observation.airspeed_mps,
+                c.throttle,
+                observation.air_density_kg_m3,
+            ),
         })
     }
 
