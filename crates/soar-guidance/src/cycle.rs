@@ -112,12 +112,12 @@ pub struct CycleConfig {
     pub upper_turn_airspeed_mps: Option<f64>,
     /// The climb goes on at least until the airspeed has fallen to this fraction of its value
     /// at the start of the climb, even below the threshold above (never below
-    /// `MIN_STALL_FACTOR` × the stall speed): a small, slow cycle still converts `1 − r²` of its
+    /// [`MIN_STALL_FACTOR`] × the stall speed): a small, slow cycle still converts `1 − r²` of its
     /// kinetic energy into height instead of turning at the bottom. Assumed 0.7, because on the
     /// 6-DoF albatross UAV in the thesis' wind the climb runs from 29.8 to 18.7 m/s (0.63,
     /// ended by the 1.6 V_s threshold, which this leaves alone), while on the point-mass
     /// wandering albatross in Sachs' shear a 1.6 V_s threshold (18.9 m/s) is at or above the
-    /// airspeed at the start of the climb (19–22 m/s), so the climb ended as it began.
+    /// airspeed at the start of the climb (17–22 m/s), so the climb ended as it began.
     /// 0 disables it.
     pub upper_turn_speed_ratio: f64,
     /// Duration of the powered phase (s); ~14 s in Joseph (2021) §4.1. 0 skips it, and so does

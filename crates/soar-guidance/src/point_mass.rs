@@ -119,10 +119,11 @@ pub struct PointMassAutopilotConfig {
     /// Stall protection: C_L is capped at this fraction of C_L,max. Assumed 0.77, the ratio of
     /// the cascade's 8° α limit to the albatross UAV's 10.4° stall angle on a linear lift curve.
     pub cl_max_fraction: f64,
-    /// When an altitude (or climb-rate) hold pulls out of a descent (γ < 0, commanded γ̇ > 0)
-    /// and needs more lift than the C_L cap gives, the bank gives way: the vertical component
-    /// is flown first and the turn gets what is left (`cos μ = L_vertical / L_max`). `false`
-    /// scales both components alike. Assumed on, because an altitude hold near the surface (the
+    /// When an altitude (or climb-rate) hold needs more lift than the C_L cap gives (the
+    /// pull-out of the cycle's lower turn, or a turn at the bottom), the bank gives way: the
+    /// vertical component is flown first and the turn gets what is left
+    /// (`cos μ = L_vertical / L_max`, wings level when even that is short). `false` scales both
+    /// components alike. Assumed on, because an altitude hold near the surface (the
     /// cycle's lower turn) decides ground contact with its pull-out and only the turn's length
     /// with its bank. Flight-path modes always scale alike: the cycle's upper turn, short of lift
     /// at the top, must keep turning rather than level its wings.
@@ -223,14 +224,15 @@ impl PointMassAutopilot {
     }
 }
 
-/// Step of the pull-out prediction (s); assumed 0.02 s, the controller period: the prediction
-/// changes by less than 1 cm when halved.
+/// Step of the pull-out prediction (s); assumed 0.02 s, the controller period: the explicit
+/// steps overstate the height lost by 1–2 % (measured against 1-ms steps on the albatross'
+/// dives, 5–9 m), on the safe side.
 const PULL_OUT_STEP_S: f64 = 0.02;
 /// Longest pull-out predicted: 10 s in steps of [`PULL_OUT_STEP_S`] (assumed: a pull-out from a
 /// vertical dive at the rate limit takes about 3 s plus 4 τ_γ).
 const PULL_OUT_STEPS: usize = 500;
-/// Flight path counted as level at the end of a pull-out (rad); assumed 0.5°, where the
-/// first-order law's remaining height loss is below V τ_γ · 0.009.
+/// Flight path counted as level at the end of a pull-out (rad); assumed 0.5°: from there the law
+/// (aiming 10° above level) loses a few millimetres more.
 const PULL_OUT_LEVEL_RAD: f64 = 0.5 * std::f64::consts::PI / 180.0;
 
 impl InnerLoop for PointMassAutopilot {
@@ -346,11 +348,15 @@ impl InnerLoop for PointMassAutopilot {
         self.airframe.has_propulsion()
     }
 
-    /// The pull-out of this autopilot from the present flight path γ < 0 to level flight,
-    /// integrated with its own law (module docs) wings level: `γ̇ = min(−γ/τ_γ, γ̇_max,
-    /// (L_max(V)/m − g cos γ)/V)` with `L_max` the capped lift, and `V̇ = −g sin γ` (drag left
-    /// out: below a tenth of the dive's acceleration at the polar's best L/D). The height lost
-    /// is ∫ −V sin γ dt until γ is within 0.5° of level (0 when climbing or level).
+    /// The pull-out of this autopilot from the present flight path γ < 0 to level flight in an
+    /// altitude hold, integrated with its own law (module docs) wings level (the bank gives
+    /// way): `γ̇ = min(γ̇_max, (L_max(V)/m − g cos γ)/V, (γ_b − γ)/τ_γ)` with `L_max` the
+    /// capped lift and `γ_b` the climb-rate loop's output limit (10°), which a hold sinking
+    /// faster than it asks adds to its flight-path target; `V̇ = −g sin γ` (drag left out: below
+    /// a tenth of the dive's acceleration at the polar's best L/D). The height lost is
+    /// ∫ −V sin γ dt until γ is within 0.5° of level (0 when climbing or level). Measured on the
+    /// wandering albatross (`scenarios/sachs-albatross-dynamic-soaring.ron`): the CG bottoms
+    /// 0.4–0.5 m below the bottom altitude the prediction aims at.
     fn pull_out_height_m(&self, o: &Observation) -> Option<f64> {
         let g = STANDARD_GRAVITY_MPS2;
         let rate_limit = self.config.flight_path_rate_limit_radps;
