@@ -20,6 +20,48 @@ fn geometry_file() -> String {
         .to_owned()
 }
 
+/// `soar check` accepts the imported `airframe`, and `scenario` (a workspace path) with its
+/// airframe reference `shipped` replaced by it flies 20 s: not cut short by ground contact,
+/// stall or a failed trim.
+fn checks_and_flies_20_s(
+    dir: &std::path::Path,
+    airframe: &std::path::Path,
+    scenario: &str,
+    shipped: &str,
+) {
+    let check = soar(&["check", airframe.to_str().unwrap()]);
+    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
+    let text = std::fs::read_to_string(workspace_root().join(scenario))
+        .unwrap()
+        .replace(
+            &format!("{shipped:?}"),
+            &format!("{:?}", airframe.to_str().unwrap()),
+        );
+    // The scenario must fly the imported airframe, not the shipped one.
+    assert!(
+        text.contains(&format!("{:?}", airframe.to_str().unwrap())),
+        "{scenario} does not reference {shipped}"
+    );
+    let scenario_path = dir.join("scenario.ron");
+    std::fs::write(&scenario_path, text).unwrap();
+    let run_dir = dir.join("run");
+    let run = soar(&[
+        "run",
+        scenario_path.to_str().unwrap(),
+        "--quiet",
+        "--out",
+        run_dir.to_str().unwrap(),
+        "--set",
+        "duration_s=20.0",
+    ]);
+    assert!(run.status.success(), "{}", stderr(&run));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).unwrap())
+            .unwrap();
+    let t = summary["sim_time_s"].as_f64().unwrap();
+    assert!((t - 20.0).abs() < 1e-6, "{summary}");
+}
+
 #[test]
 fn imported_albatross_checks_and_flies() {
     let dir = common::scratch_dir("import-geometry", "fly");
@@ -42,35 +84,12 @@ fn imported_albatross_checks_and_flies() {
     ] {
         assert!(text.contains(cited), "`{cited}` missing in:\n{text}");
     }
-    let check = soar(&["check", out.to_str().unwrap()]);
-    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
-    let scenario = std::fs::read_to_string(
-        workspace_root().join("scenarios/thesis-albatross-uav-log-shear.ron"),
-    )
-    .unwrap()
-    .replace(
-        "\"../aircraft-data/albatross-uav.ron\"",
-        &format!("{:?}", out.to_str().unwrap()),
+    checks_and_flies_20_s(
+        &dir,
+        &out,
+        "scenarios/thesis-albatross-uav-log-shear.ron",
+        "../aircraft-data/albatross-uav.ron",
     );
-    let scenario_path = dir.join("scenario.ron");
-    std::fs::write(&scenario_path, scenario).unwrap();
-    let run_dir = dir.join("run");
-    let run = soar(&[
-        "run",
-        scenario_path.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        run_dir.to_str().unwrap(),
-        "--set",
-        "duration_s=20.0",
-    ]);
-    assert!(run.status.success(), "{}", stderr(&run));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).unwrap())
-            .unwrap();
-    // 20 s flown: the run was not cut short by ground contact, stall or a failed trim.
-    let t = summary["sim_time_s"].as_f64().unwrap();
-    assert!((t - 20.0).abs() < 1e-6, "{summary}");
 }
 
 #[test]
@@ -117,34 +136,12 @@ fn spans_give_a_hybrid_airframe_that_flies() {
     assert_eq!(output.status.code(), Some(0), "{}", stderr(&output));
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(text.contains("HybridTables(") && text.contains("name: \"wingspan\""));
-    let check = soar(&["check", out.to_str().unwrap()]);
-    assert_eq!(check.status.code(), Some(0), "{}", stderr(&check));
-    let scenario = std::fs::read_to_string(
-        workspace_root().join("scenarios/thesis-initial-uav-log-shear.ron"),
-    )
-    .unwrap()
-    .replace(
-        "\"../aircraft-data/thesis-uav.ron\"",
-        &format!("{:?}", out.to_str().unwrap()),
+    checks_and_flies_20_s(
+        &dir,
+        &out,
+        "scenarios/thesis-initial-uav-log-shear.ron",
+        "../aircraft-data/thesis-uav.ron",
     );
-    let scenario_path = dir.join("scenario.ron");
-    std::fs::write(&scenario_path, scenario).unwrap();
-    let run_dir = dir.join("run");
-    let run = soar(&[
-        "run",
-        scenario_path.to_str().unwrap(),
-        "--quiet",
-        "--out",
-        run_dir.to_str().unwrap(),
-        "--set",
-        "duration_s=20.0",
-    ]);
-    assert!(run.status.success(), "{}", stderr(&run));
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(run_dir.join("summary.json")).unwrap())
-            .unwrap();
-    let t = summary["sim_time_s"].as_f64().unwrap();
-    assert!((t - 20.0).abs() < 1e-6, "{summary}");
 }
 
 #[test]
