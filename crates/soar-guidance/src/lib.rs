@@ -48,7 +48,7 @@ pub use tabulated::{TabulatedPointMassControls, TabulatedPointMassSpec};
 pub use tracking::{
     CycleObjective, CycleRequest, CycleSource, CycleTracker, OptimalCycleSpec,
     PointMassCycleTracker, ReferenceCycle, ReferenceSample, SIX_DOF_ALPHA_MARGIN_DEG,
-    SixDofCycleTracker, SixDofLift,
+    SIX_DOF_TURN_COORDINATION_S, SixDofCycleTracker, SixDofLift,
 };
 pub use waypoint::{
     THESIS_CAPTURE_RADIUS_M, Waypoint, WaypointConfig, WaypointController, WaypointEnd,

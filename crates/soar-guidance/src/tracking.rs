@@ -55,8 +55,19 @@
 //! need no model), capped at `alpha_max_rad`; the elevator is the trim elevator of `α_c` (the
 //! airframe's linear pitching moment, `δe = −(Cm_0 + Cm_α α_c)/Cm_δe`) plus the cascade's pitch
 //! loop on `θ_c = θ + α_c − α` (so the loop's error is the angle-of-attack error), the
-//! aileron flies the bank through its bank loop, and the rudder holds zero sideslip
-//! ([`Autopilot`]). Rotational inertia, the surface-rate limits and the loops' lag are what stand
+//! aileron flies the bank through its bank loop ([`Autopilot`]), and the rudder coordinates the
+//! turn: the cascade's sideslip loop plus a yaw-rate loop on the body yaw rate at which the
+//! sideslip stays constant,
+//!
+//! ```text
+//! r_c = p tan α + g cos θ sin φ / (V cos α),   δr = PID_β(−β) + k_r (r_c − r)
+//! ```
+//!
+//! (β̇ = 0 in the body-axis side-force equation without side force; `r_c − r ≈ β̇ / cos α`, so
+//! the loop acts before the sideslip has built up), within the sideslip loop's travel and rate
+//! limits. The cycle reverses its bank at 8 m/s at the top, where the heading turns at 30–45°/s:
+//! the sideslip loop alone, acting on β itself, lets 20° of sideslip build up there.
+//! Rotational inertia, the surface travel and rate limits and the loops' lag are what stand
 //! between this and the point mass: docs/thesis-comparison.md measures them.
 
 use serde::{Deserialize, Serialize};
@@ -828,7 +839,18 @@ pub struct SixDofCycleTracker {
     lift: SixDofLift,
     alpha_max_rad: f64,
     period_s: f64,
+    /// The rudder of the last update, yaw-right positive (for the rate limit), rad.
+    last_rudder_yaw_right_rad: Option<f64>,
 }
+
+/// Gain of the 6-DoF tracker's turn coordination, rad of rudder per rad/s of yaw-rate error
+/// (`δr = PID_β + k_r (r_c − r)`, module docs). Measured, not assumed: on the thesis' Albatross
+/// UAV at 8.03 m/s (its optimum's minimum wind, issue 16) the sideslip loop alone lets β reach
+/// 22° (RMS 9.4°) at the slow top of every cycle, with the rudder at its stop, and the tracker
+/// passes the bottom with its lower wingtip at 1.24 m against the optimum's 3.05 m. With
+/// `k_r` = 1, 2, 3 and 5 s the lowest wingtip is 2.13, 2.31, 2.37 and 2.48 m; 3 s (RMS β 6.8°,
+/// peak 19.7°) is kept because 5 s reverses the rudder 2.3 times a second against 1.6.
+pub const SIX_DOF_TURN_COORDINATION_S: f64 = 3.0;
 
 impl SixDofCycleTracker {
     /// Builds the tracker.
@@ -873,12 +895,50 @@ impl SixDofCycleTracker {
             lift,
             alpha_max_rad,
             period_s: spec.period_s,
+            last_rudder_yaw_right_rad: None,
         })
     }
 
     /// The model-independent tracker.
     pub fn tracker(&self) -> &CycleTracker {
         &self.tracker
+    }
+
+    /// The sideslip loop's rudder plus the turn coordination (module docs). At zero sideslip
+    /// and without side force the sideslip equation reads `β̇ = p sin α − r cos α + g cos θ sin φ
+    /// / V` (wind-axes force equations, Stevens, Lewis & Johnson, *Aircraft Control and
+    /// Simulation*, 3rd ed., ch. 2), so `r_c = p tan α + g cos θ sin φ / (V cos α)` keeps it at
+    /// zero; `r_c − r` is flown with gain [`SIX_DOF_TURN_COORDINATION_S`], and the sum keeps the
+    /// sideslip loop's travel and rate limits.
+    fn coordinated_rudder_rad(
+        &mut self,
+        o: &Observation,
+        sideslip_rudder_rad: f64,
+        dt_s: f64,
+    ) -> f64 {
+        let config = self.autopilot.config();
+        let yaw_right = config.signs.rudder_yaw_right;
+        let limits = config.sideslip;
+        let (p, r) = (o.body_rates_radps.x, o.body_rates_radps.z);
+        let v = o.airspeed_mps.max(1.0);
+        let cos_alpha = o.alpha_rad.cos().max(0.1);
+        let r_c = p * o.alpha_rad.tan()
+            + STANDARD_GRAVITY_MPS2 * o.pitch_rad.cos() * o.roll_rad.sin() / (v * cos_alpha);
+        let demanded = (yaw_right * sideslip_rudder_rad + SIX_DOF_TURN_COORDINATION_S * (r_c - r))
+            .clamp(limits.output_min, limits.output_max);
+        let rudder = match (self.last_rudder_yaw_right_rad, limits.rate_limit_per_s) {
+            (Some(last), Some(rate)) if dt_s > 0.0 => {
+                last + (demanded - last).clamp(-rate * dt_s, rate * dt_s)
+            }
+            _ => demanded,
+        };
+        let rudder = if rudder.is_finite() {
+            rudder
+        } else {
+            self.last_rudder_yaw_right_rad.unwrap_or(0.0)
+        };
+        self.last_rudder_yaw_right_rad = Some(rudder);
+        yaw_right * rudder
     }
 }
 
@@ -908,6 +968,7 @@ impl Controller for SixDofCycleTracker {
         // what the linear moment model misses (and damps the pitch rate).
         let mut surfaces = self.autopilot.update(&command, o, dt_s);
         surfaces.elevator_rad += self.lift.trim_elevator_rad(alpha_c);
+        surfaces.rudder_rad = self.coordinated_rudder_rad(o, surfaces.rudder_rad, dt_s);
         surfaces
     }
 
@@ -918,6 +979,7 @@ impl Controller for SixDofCycleTracker {
     fn reset(&mut self) {
         self.tracker.reset();
         self.autopilot.reset();
+        self.last_rudder_yaw_right_rad = None;
     }
 
     fn period_s(&self) -> f64 {

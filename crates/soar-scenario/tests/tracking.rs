@@ -166,3 +166,32 @@ fn the_six_dof_tracker_sustains_the_thesis_uav_in_the_thesis_wind() {
         "α {alpha_max_deg}° against the stall's {stall_deg}°"
     );
 }
+
+#[test]
+fn the_six_dof_tracker_flies_the_bottom_of_the_cycle_within_a_metre_of_its_floor() {
+    // At 8.1 m/s, 1 % above the 10-ft optimum's minimum wind (8.002 m/s), where the tracker has
+    // no energy to spare: its lower wingtip, after capture, stays within 1 m of the optimum's
+    // 3.048-m floor and above the surface. Without the rudder's turn coordination the sideslip
+    // at the top of each cycle (20°) costs the energy that the tracker makes up by diving
+    // lower: its wingtip then passes 1.2 m (docs/thesis-comparison.md).
+    let result = run(THESIS, &["wind.reference.speed_mps=8.1"]).unwrap();
+    assert!(
+        matches!(result.summary.end_reason, EndReason::Completed { .. }),
+        "{:?}",
+        result.summary.end_reason
+    );
+    let half_span_m = 0.5 * 3.5052; // aircraft-data/albatross-uav.ron, Table 3.6
+    let lowest_wingtip_m = result
+        .trajectory
+        .iter()
+        .filter(|s| s.phase == "track")
+        .map(|s| {
+            let (roll, pitch) = (s.roll_deg.to_radians(), s.pitch_deg.to_radians());
+            s.altitude_m - half_span_m * (roll.sin() * pitch.cos()).abs()
+        })
+        .fold(f64::INFINITY, f64::min);
+    assert!(
+        lowest_wingtip_m > 3.048 - 1.0,
+        "lowest wingtip {lowest_wingtip_m} m against the 3.048-m floor"
+    );
+}

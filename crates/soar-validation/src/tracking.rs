@@ -145,8 +145,9 @@ fn thesis_rows(root: &Path, rows: &mut Vec<Row>) -> Result<(), ValidationError> 
             lowest_tip,
             0.3,
             Digits::Fixed(3),
-            "tolerance 0.3 m (assumed); the tracker undershoots the bottom of every cycle by \
-             about 1.8 m at the CG (docs/thesis-comparison.md)",
+            "tolerance 0.3 m (assumed); the tracker passes the bottom of every cycle about \
+             0.6 m below the optimum at the CG (1.8 m before the rudder's turn coordination, \
+             docs/thesis-comparison.md)",
         )
         .drift(1e-6),
     );
@@ -199,8 +200,10 @@ fn thesis_rows(root: &Path, rows: &mut Vec<Row>) -> Result<(), ValidationError> 
             format!("{ratio:.3}"),
             Some(ratio),
             ratio <= 1.10,
-            "the gap is the bottom undershoot: the tracker sustains at 1.01 × the optimum it \
-             was designed for, but flies 1.8 m lower (docs/thesis-comparison.md)",
+            "the tracker sustains at 1.01 × the optimum it was designed for and flies its \
+             bottom about 0.7 m lower at the wingtip; the sideslip at the slow top of each \
+             cycle, where the rudder is at its stop, is the largest loss left \
+             (docs/thesis-comparison.md)",
         )
         .drift(1e-4),
     );
