@@ -8,7 +8,8 @@
 //! - soar beside JSBSim, same machine, same run: the real-time factors `cargo xtask bench
 //!   --jsbsim` wrote to `target/jsbsim-bench/results.json`, with that run's machine line;
 //! - how the cost grows with the simulated duration (the thesis' log-shear run at three
-//!   durations) and with parallel sweep cases (`soar_research::sweep` with 1 and 2 jobs).
+//!   durations) and with parallel sweep cases (`soar_research::sweep` with 1 and 2 jobs, beside two
+//!   independent one-job sweeps of half the cases each: the machine's own ceiling).
 
 use std::path::{Path, PathBuf};
 use std::time::{Instant, SystemTime};
@@ -442,48 +443,118 @@ fn duration_rows(root: &Path) -> Result<(Vec<Row>, Figure), ValidationError> {
     Ok((rows, figure))
 }
 
-/// The parallel sweep on 1 and 2 worker threads, with its figure.
-fn sweep_rows(root: &Path, scratch_dir: &Path) -> Result<(Vec<Row>, Figure), ValidationError> {
-    let mut rows = Vec::new();
-    // Parallel sweep cases: 4 wind speeds, 1 and 2 worker threads.
-    let plan = SweepPlan::new(vec![ParamRange {
+/// Alternating rounds of the sweep timing: the median of this many is quoted (assumed: 5, as
+/// for the JSBSim comparison, enough for a median on a shared machine).
+const SWEEP_ROUNDS: usize = 5;
+
+/// One timed sweep of `plan` on `jobs` worker threads into a fresh `out`, s.
+fn timed_sweep(
+    root: &Path,
+    plan: &SweepPlan,
+    jobs: usize,
+    out: &Path,
+) -> Result<f64, ValidationError> {
+    if out.exists() {
+        std::fs::remove_dir_all(out).map_err(|source| ValidationError::Io {
+            path: out.to_path_buf(),
+            source,
+        })?;
+    }
+    let options = SweepOptions {
+        jobs: Some(jobs),
+        ..SweepOptions::default()
+    };
+    let started = Instant::now();
+    sweep(&root.join(LOG_SHEAR), plan, &options, out, &|_, _| {}).map_err(|source| {
+        ValidationError::Scenario {
+            path: root.join(LOG_SHEAR),
+            source: Box::new(source),
+        }
+    })?;
+    Ok(started.elapsed().as_secs_f64())
+}
+
+/// The same cases as two independent one-job sweeps of half of them each, on two threads at
+/// once: what the machine gives two single-threaded workers that share nothing (its ceiling
+/// for a 2-job sweep), s.
+fn timed_independent_halves(
+    root: &Path,
+    halves: &[SweepPlan; 2],
+    scratch_dir: &Path,
+) -> Result<f64, ValidationError> {
+    let started = Instant::now();
+    let results: Vec<Result<f64, ValidationError>> = std::thread::scope(|scope| {
+        let workers: Vec<_> = halves
+            .iter()
+            .enumerate()
+            .map(|(k, half)| {
+                let out = scratch_dir.join(format!("sweep-half-{k}"));
+                scope.spawn(move || timed_sweep(root, half, 1, &out))
+            })
+            .collect();
+        workers
+            .into_iter()
+            .map(|w| w.join().unwrap_or(Ok(f64::NAN)))
+            .collect()
+    });
+    for r in results {
+        r?;
+    }
+    Ok(started.elapsed().as_secs_f64())
+}
+
+fn wind_plan(root: &Path, start: f64, end: f64) -> Result<SweepPlan, ValidationError> {
+    SweepPlan::new(vec![ParamRange {
         path: "wind.reference.speed_mps".into(),
-        start: 8.0,
-        end: 11.0,
-        step: 1.0,
+        start,
+        end,
+        step: 0.5,
     }])
     .map_err(|source| ValidationError::Scenario {
         path: root.join(LOG_SHEAR),
         source: Box::new(source),
-    })?;
-    let mut sweep_walls = Vec::new();
-    for jobs in [1usize, 2] {
-        let out = scratch_dir.join(format!("sweep-{jobs}-jobs"));
-        if out.exists() {
-            std::fs::remove_dir_all(&out).map_err(|source| ValidationError::Io {
-                path: out.clone(),
-                source,
-            })?;
-        }
-        let options = SweepOptions {
-            jobs: Some(jobs),
-            ..SweepOptions::default()
-        };
-        let started = Instant::now();
-        sweep(&root.join(LOG_SHEAR), &plan, &options, &out, &|_, _| {}).map_err(|source| {
-            ValidationError::Scenario {
-                path: root.join(LOG_SHEAR),
-                source: Box::new(source),
-            }
-        })?;
-        let wall = started.elapsed().as_secs_f64();
-        sweep_walls.push(wall);
+    })
+}
+
+fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    values[values.len() / 2]
+}
+
+/// The parallel sweep on 1 and 2 worker threads beside the machine's own ceiling for two
+/// workers, with its figure.
+fn sweep_rows(root: &Path, scratch_dir: &Path) -> Result<(Vec<Row>, Figure), ValidationError> {
+    // 8 wind speeds, 8 to 11.5 m/s; the ceiling runs 8–9.5 and 10–11.5 side by side.
+    let plan = wind_plan(root, 8.0, 11.5)?;
+    let halves = [wind_plan(root, 8.0, 9.5)?, wind_plan(root, 10.0, 11.5)?];
+    let (mut one, mut two, mut independent) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..SWEEP_ROUNDS {
+        one.push(timed_sweep(
+            root,
+            &plan,
+            1,
+            &scratch_dir.join("sweep-1-jobs"),
+        )?);
+        two.push(timed_sweep(
+            root,
+            &plan,
+            2,
+            &scratch_dir.join("sweep-2-jobs"),
+        )?);
+        independent.push(timed_independent_halves(root, &halves, scratch_dir)?);
+    }
+    let speedup = median(one.iter().zip(&two).map(|(a, b)| a / b).collect());
+    let ceiling = median(one.iter().zip(&independent).map(|(a, b)| a / b).collect());
+    let (one, two, independent) = (median(one), median(two), median(independent));
+    let n = plan.case_count;
+    let mut rows = Vec::new();
+    for (jobs, wall) in [(1, one), (2, two)] {
         rows.push(
             Row::measured(
                 format!("performance.sweep.{jobs}_jobs"),
                 format!(
-                    "sweep of {} log-shear cases (330 s each), {jobs} job(s): wall time",
-                    plan.case_count
+                    "sweep of {n} log-shear cases (330 s each), {jobs} job(s): wall time, \
+                     median of {SWEEP_ROUNDS}"
                 ),
                 "s",
                 wall,
@@ -498,9 +569,34 @@ fn sweep_rows(root: &Path, scratch_dir: &Path) -> Result<(Vec<Row>, Figure), Val
             "performance.sweep.speedup",
             "sweep speed-up, 2 jobs over 1",
             "×",
-            sweep_walls[0] / sweep_walls[1],
+            speedup,
             Digits::Fixed(2),
-            "2 is ideal on 2 free cores; other builds on the machine take their share",
+            "median of the round-by-round ratios; 2 is ideal on 2 free cores",
+        )
+        .machine_dependent(),
+    );
+    rows.push(
+        Row::measured(
+            "performance.sweep.machine_ceiling",
+            "the machine's ceiling: two independent 1-job sweeps of half the cases each, side \
+             by side, over the 1-job sweep of all",
+            "×",
+            ceiling,
+            Digits::Fixed(2),
+            "two workers that share nothing; below 2 when this machine's two cores do not run \
+             two busy threads at full speed at once (each of the pair then takes more CPU time \
+             than alone)",
+        )
+        .machine_dependent(),
+    );
+    rows.push(
+        Row::measured(
+            "performance.sweep.of_ceiling",
+            "sweep speed-up as a fraction of the machine's ceiling",
+            "",
+            speedup / ceiling,
+            Digits::Fixed(2),
+            "1 = the sweep's shared work (loading, the pool, results.csv) costs nothing",
         )
         .machine_dependent(),
     );
@@ -510,14 +606,18 @@ fn sweep_rows(root: &Path, scratch_dir: &Path) -> Result<(Vec<Row>, Figure), Val
         x_label: "jobs".into(),
         y_label: "wall time, s".into(),
         series: vec![
-            Series::points("4 cases", vec![1.0, 2.0], sweep_walls.clone()),
-            Series::line(
-                "ideal (1/jobs)",
-                vec![1.0, 2.0],
-                vec![sweep_walls[0], sweep_walls[0] / 2.0],
+            Series::points(format!("{n} cases"), vec![1.0, 2.0], vec![one, two]),
+            Series::line("ideal (1/jobs)", vec![1.0, 2.0], vec![one, one / 2.0]),
+            Series::points(
+                "two independent halves (the machine's ceiling)",
+                vec![2.0],
+                vec![independent],
             ),
         ],
-        caption: "`soar_research::sweep` over four reference wind speeds.".into(),
+        caption: format!(
+            "`soar_research::sweep` over {n} reference wind speeds, median of {SWEEP_ROUNDS} \
+             alternating rounds."
+        ),
     };
     Ok((rows, figure))
 }
