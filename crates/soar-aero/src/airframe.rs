@@ -324,6 +324,7 @@ impl AeroModel for AnyAeroModel {
         }
     }
 
+    #[inline]
     fn reference_geometry(&self, wingspan_m: Option<f64>) -> ReferenceGeometry {
         match self {
             AnyAeroModel::StabilityDerivatives(m) => m.reference_geometry(wingspan_m),

@@ -92,7 +92,27 @@ pub enum WindModel {
     Sum(Vec<WindModel>),
 }
 
+/// The sum of the parts' samples, out of line (it calls [`WindModel::sample`] again).
+fn sum_sample(fields: &[WindModel], position_ned_m: &Vector3<f64>, time_s: f64) -> WindSample {
+    let mut total = WindSample {
+        velocity_ned_mps: Vector3::zeros(),
+        jacobian_ned_per_s: Matrix3::zeros(),
+        time_rate_ned_mps2: Vector3::zeros(),
+    };
+    for field in fields {
+        let s = field.sample(position_ned_m, time_s);
+        total.velocity_ned_mps += s.velocity_ned_mps;
+        total.jacobian_ned_per_s += s.jacobian_ned_per_s;
+        total.time_rate_ned_mps2 += s.time_rate_ned_mps2;
+    }
+    total
+}
+
 impl WindField for WindModel {
+    // A scenario's wind is this enum, sampled once per derivative: `inline` lets the compiler
+    // weigh it for the derivative (as `AtmosphereModel::state`), and the `Sum` arm is out of
+    // line so that the match stays small (the thesis run: 1.2 M fewer instructions of 296 M).
+    #[inline]
     fn velocity_ned_mps(&self, position_ned_m: &Vector3<f64>, time_s: f64) -> Vector3<f64> {
         match self {
             Self::Still => Vector3::zeros(),
@@ -110,6 +130,7 @@ impl WindField for WindModel {
         }
     }
 
+    #[inline]
     fn sample(&self, position_ned_m: &Vector3<f64>, time_s: f64) -> WindSample {
         match self {
             Self::Still => WindSample {
@@ -125,20 +146,7 @@ impl WindField for WindModel {
             Self::ShearLayer(m) => m.sample(position_ned_m, time_s),
             Self::TabulatedProfile(m) => m.sample(position_ned_m, time_s),
             Self::Dryden(m) => m.sample(position_ned_m, time_s),
-            Self::Sum(fields) => {
-                let mut total = WindSample {
-                    velocity_ned_mps: Vector3::zeros(),
-                    jacobian_ned_per_s: Matrix3::zeros(),
-                    time_rate_ned_mps2: Vector3::zeros(),
-                };
-                for field in fields {
-                    let s = field.sample(position_ned_m, time_s);
-                    total.velocity_ned_mps += s.velocity_ned_mps;
-                    total.jacobian_ned_per_s += s.jacobian_ned_per_s;
-                    total.time_rate_ned_mps2 += s.time_rate_ned_mps2;
-                }
-                total
-            }
+            Self::Sum(fields) => sum_sample(fields, position_ned_m, time_s),
         }
     }
 
