@@ -443,9 +443,10 @@ fn duration_rows(root: &Path) -> Result<(Vec<Row>, Figure), ValidationError> {
     Ok((rows, figure))
 }
 
-/// Alternating rounds of the sweep timing: the median of this many is quoted (assumed: 5, as
-/// for the JSBSim comparison, enough for a median on a shared machine).
-const SWEEP_ROUNDS: usize = 5;
+/// Alternating rounds of the sweep timing, after one that is not counted (the first run of a
+/// process pays for page faults and the thread pool): the median of this many is quoted
+/// (assumed: 9; with 5, three regenerations on this machine spread 1.51–1.69×).
+const SWEEP_ROUNDS: usize = 9;
 
 /// One timed sweep of `plan` on `jobs` worker threads into a fresh `out`, s.
 fn timed_sweep(
@@ -528,7 +529,12 @@ fn sweep_rows(root: &Path, scratch_dir: &Path) -> Result<(Vec<Row>, Figure), Val
     let plan = wind_plan(root, 8.0, 11.5)?;
     let halves = [wind_plan(root, 8.0, 9.5)?, wind_plan(root, 10.0, 11.5)?];
     let (mut one, mut two, mut independent) = (Vec::new(), Vec::new(), Vec::new());
-    for _ in 0..SWEEP_ROUNDS {
+    for round in 0..=SWEEP_ROUNDS {
+        if round == 0 {
+            timed_sweep(root, &plan, 2, &scratch_dir.join("sweep-2-jobs"))?;
+            timed_independent_halves(root, &halves, scratch_dir)?;
+            continue;
+        }
         one.push(timed_sweep(
             root,
             &plan,
