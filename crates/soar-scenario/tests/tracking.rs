@@ -1,7 +1,7 @@
 //! The `OptimalCycle` tracking controllers (issue 16) through the pipeline: the optimizer's cycle
 //! flown on Sachs' albatross (point mass) and the thesis' Albatross UAV (6-DoF); a displaced start
-//! rejoins the cycle; a wind below the cycle's minimum is a build error naming the reason; the
-//! per-cycle energy bookkeeping closes.
+//! rejoins the cycle (both models); a wind below the cycle's minimum is a build error naming the
+//! reason; the per-cycle energy bookkeeping closes.
 
 use std::path::{Path, PathBuf};
 
@@ -76,6 +76,49 @@ fn a_start_displaced_from_the_cycle_rejoins_it() {
             "cycle {}: {} m",
             c.index,
             c.altitude_min_m
+        );
+    }
+}
+
+#[test]
+fn a_six_dof_start_displaced_from_the_cycle_rejoins_it() {
+    // The thesis' UAV in the thesis' wind, started 7 m lower, 4 m/s slower and heading downwind
+    // (the scenario starts upwind): the rigid body, too, is brought onto the cycle by the
+    // phase, and once captured every cycle has the optimum's period within 10 %.
+    let loaded = load_scenario(&scenario_path(THESIS), &[]).unwrap();
+    let request = CycleRequest {
+        objective: CycleObjective::MinWind,
+        lowest_altitude_m: 3.048,
+        wingtip_clearance: true,
+        // The scenario's defaults: 0.1 below the airframe's CL_max of 1.3, 10° below 80°.
+        lift_coefficient_max: Some(1.2),
+        bank_max_rad: 70f64.to_radians(),
+    };
+    let period = soar_scenario::optimal::reference_cycle(&loaded, &request)
+        .unwrap()
+        .period_s();
+    let result = run(
+        THESIS,
+        &[
+            "initial.altitude_m=8.0",
+            "initial.airspeed_mps=16.0",
+            "initial.heading_deg=270.0",
+        ],
+    )
+    .unwrap();
+    let s = &result.summary;
+    assert!(
+        matches!(s.end_reason, EndReason::Completed { .. }),
+        "{:?}",
+        s.end_reason
+    );
+    assert!(s.cycles.len() >= 20, "{} cycles", s.cycles.len());
+    for c in &s.cycles {
+        assert!(
+            (c.period_s - period).abs() < 0.1 * period,
+            "cycle {} lasted {} s, the optimum {period} s",
+            c.index,
+            c.period_s
         );
     }
 }
