@@ -79,6 +79,12 @@ pub struct Evaluation {
     pub energy_first_cycle_end_j: Option<f64>,
     /// Air-relative energy at the end of cycle `N`, J.
     pub energy_cycle_n_end_j: Option<f64>,
+    /// Lowest height of the CG over the complete cycles flown, m (`None`: no cycle). With the
+    /// next, the lowest altitude the controller actually flies, to set against the optimum for
+    /// it (`soar optimize … --set stop.ground_height_m=…`).
+    pub cycle_altitude_min_m: Option<f64>,
+    /// Lowest height of the lower wingtip over the complete cycles flown, m (`None`: no cycle).
+    pub cycle_wingtip_min_m: Option<f64>,
     /// Why it did not sustain, in words (empty when it did).
     pub reason: String,
 }
@@ -333,6 +339,8 @@ impl Search<'_> {
                     end_reason: "no_optimal_cycle".to_owned(),
                     energy_first_cycle_end_j: None,
                     energy_cycle_n_end_j: None,
+                    cycle_altitude_min_m: None,
+                    cycle_wingtip_min_m: None,
                     reason,
                 };
                 return Ok((evaluation, loaded.scenario.name));
@@ -341,6 +349,9 @@ impl Search<'_> {
         };
         let verdict = sustains(&summary, options.cycles, options.margin_fraction);
         let energy_at = |n: usize| summary.cycles.get(n).map(|c| c.energy_air_end_j);
+        let lowest = |f: fn(&soar_scenario::analysis::CycleSummary) -> f64| {
+            summary.cycles.iter().map(f).reduce(f64::min)
+        };
         let evaluation = Evaluation {
             value,
             sustained: verdict.is_ok(),
@@ -348,6 +359,8 @@ impl Search<'_> {
             end_reason: summary.end_reason.name().to_owned(),
             energy_first_cycle_end_j: energy_at(0),
             energy_cycle_n_end_j: energy_at(options.cycles - 1),
+            cycle_altitude_min_m: lowest(|c| c.altitude_min_m),
+            cycle_wingtip_min_m: lowest(|c| c.wingtip_min_m),
             reason: verdict.err().unwrap_or_default(),
         };
         Ok((evaluation, loaded.scenario.name))

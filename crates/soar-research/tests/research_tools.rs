@@ -215,6 +215,19 @@ fn min_wind_brackets_the_threshold_a_fine_sweep_finds() {
     assert_eq!(result.threshold, Some(hi));
     // log2(24 / 0.5) rounds up to 6 halvings, plus the two ends.
     assert_eq!(result.evaluations.len(), 8);
+    // The lowest point flown, per evaluation: the run's own cycles' lowest CG, and a wingtip
+    // below it by at most half the span (11.5 ft, the thesis' Table 3.6) whenever there is a
+    // cycle.
+    let half_span_m = 0.5 * 3.5052;
+    for e in &result.evaluations {
+        match (e.cycles, e.cycle_altitude_min_m, e.cycle_wingtip_min_m) {
+            (0, None, None) => {}
+            (n, Some(cg), Some(tip)) if n > 0 => {
+                assert!(tip <= cg && cg - tip <= half_span_m + 1e-9, "{e:?}")
+            }
+            _ => panic!("lowest point and cycles disagree: {e:?}"),
+        }
+    }
 
     let sustains_at = |wind: f64| {
         let set: Override = format!("wind.reference.speed_mps={wind:.6}")

@@ -40,6 +40,9 @@ pub struct CycleSummary {
     pub period_s: f64,
     /// Lowest height above ground, m.
     pub altitude_min_m: f64,
+    /// Lowest height of the lower wingtip above ground, m: `h − (b/2)·|sin φ·cos θ|` with the
+    /// airframe's reference span `b` (the geometry of the wingtip-contact stop).
+    pub wingtip_min_m: f64,
     /// Greatest height above ground, m.
     pub altitude_max_m: f64,
     /// Lowest airspeed, m/s.
@@ -55,11 +58,13 @@ pub struct CycleSummary {
 }
 
 /// Splits a trajectory into complete cycles. `cycle_counter[i]` is the controller's cycle count at
-/// sample `i`, when the controller keeps one. `mass_kg` converts airspeed to kinetic energy.
+/// sample `i`, when the controller keeps one. `mass_kg` converts airspeed to kinetic energy, and
+/// `half_span_m` puts the wingtips at `±b/2` on the body y axis.
 pub fn detect_cycles(
     samples: &[TrajectorySample],
     cycle_counter: Option<&[u64]>,
     mass_kg: f64,
+    half_span_m: f64,
 ) -> Vec<CycleSummary> {
     let boundaries = match cycle_counter {
         Some(counter) if counter.len() == samples.len() && counter.iter().any(|&c| c > 0) => {
@@ -70,7 +75,7 @@ pub fn detect_cycles(
     boundaries
         .windows(2)
         .enumerate()
-        .map(|(n, pair)| summarize(&samples[pair[0]..=pair[1]], n + 1, mass_kg))
+        .map(|(n, pair)| summarize(&samples[pair[0]..=pair[1]], n + 1, (mass_kg, half_span_m)))
         .collect()
 }
 
@@ -136,7 +141,11 @@ fn altitude_minima(samples: &[TrajectorySample]) -> Vec<usize> {
     minima
 }
 
-fn summarize(slice: &[TrajectorySample], index: usize, mass_kg: f64) -> CycleSummary {
+fn summarize(
+    slice: &[TrajectorySample],
+    index: usize,
+    (mass_kg, half_span_m): (f64, f64),
+) -> CycleSummary {
     let first = &slice[0];
     let last = &slice[slice.len() - 1];
     let fold = |f: fn(&TrajectorySample) -> f64| {
@@ -147,12 +156,17 @@ fn summarize(slice: &[TrajectorySample], index: usize, mass_kg: f64) -> CycleSum
             })
     };
     let (altitude_min_m, altitude_max_m) = fold(|s| s.altitude_m);
+    let wingtip_min_m = slice
+        .iter()
+        .map(|s| wingtip_height_m(s, half_span_m))
+        .fold(f64::INFINITY, f64::min);
     let (airspeed_min_mps, airspeed_max_mps) = fold(|s| s.airspeed_mps);
     CycleSummary {
         index,
         start_s: first.t_s,
         period_s: last.t_s - first.t_s,
         altitude_min_m,
+        wingtip_min_m,
         altitude_max_m,
         airspeed_min_mps,
         airspeed_max_mps,
@@ -160,6 +174,13 @@ fn summarize(slice: &[TrajectorySample], index: usize, mass_kg: f64) -> CycleSum
         energy_air_end_j: last.energy_air_j,
         kinetic_energy_air_max_j: 0.5 * mass_kg * airspeed_max_mps * airspeed_max_mps,
     }
+}
+
+/// Height of the lower wingtip above ground, m: the wingtip sits at body y = ±b/2, its height
+/// below the CG is (b/2)·|sin φ·cos θ| (row 3 of the body-to-NED rotation, 3-2-1 Euler angles).
+pub fn wingtip_height_m(sample: &TrajectorySample, half_span_m: f64) -> f64 {
+    let (roll, pitch) = (sample.roll_deg.to_radians(), sample.pitch_deg.to_radians());
+    sample.altitude_m - half_span_m * (roll.sin() * pitch.cos()).abs()
 }
 
 /// Whether the cycles show sustained soaring (see the module docs).
@@ -312,9 +333,19 @@ pub fn travel(samples: &[TrajectorySample]) -> Travel {
 const SUSTAINED_MARGIN: f64 = 0.02;
 
 /// The run's summary (`summary.json`) from what the runner recorded.
-pub(crate) fn summarise(scenario: &Scenario, model: &str, flown: Flown, mass_kg: f64) -> RunResult {
+pub(crate) fn summarise(
+    scenario: &Scenario,
+    model: &str,
+    flown: Flown,
+    (mass_kg, half_span_m): (f64, f64),
+) -> RunResult {
     let counter = flown.cycle_counter.iter().any(|&c| c > 0);
-    let cycles = detect_cycles(&flown.samples, Some(&flown.cycle_counter), mass_kg);
+    let cycles = detect_cycles(
+        &flown.samples,
+        Some(&flown.cycle_counter),
+        mass_kg,
+        half_span_m,
+    );
     let (sustained, sustained_reason) = sustained_verdict(
         &flown.end_reason,
         flown.lift_limit_exceeded.as_ref(),
@@ -430,7 +461,7 @@ mod tests {
 
     #[test]
     fn altitude_minima_give_the_period_of_a_sinusoid() {
-        let cycles = detect_cycles(&sinusoid(), None, 1.0);
+        let cycles = detect_cycles(&sinusoid(), None, 1.0, 0.0);
         assert_eq!(cycles.len(), 5, "{cycles:?}");
         for c in &cycles {
             assert!((c.period_s - 15.0).abs() < 0.11, "period {}", c.period_s);
@@ -454,15 +485,40 @@ mod tests {
                 }
             })
             .collect();
-        let cycles = detect_cycles(&samples, Some(&counter), 1.0);
+        let cycles = detect_cycles(&samples, Some(&counter), 1.0, 0.0);
         assert_eq!(cycles.len(), 4);
         assert!((cycles[0].start_s - 5.0).abs() < 1e-9);
         assert!((cycles[0].period_s - 20.0).abs() < 1e-9);
     }
 
+    /// The lower wingtip of a 4-m span banked 30° (pitch 0) is 1 m below the CG, and pitched up
+    /// 60° as well, 0.5 m; each cycle's lowest wingtip is that below its lowest CG when the bank
+    /// is constant.
+    #[test]
+    fn the_wingtip_sits_half_a_span_times_sin_roll_cos_pitch_below_the_cg() {
+        let mut sample = sinusoid()[0].clone();
+        sample.altitude_m = 10.0;
+        sample.roll_deg = -30.0;
+        sample.pitch_deg = 0.0;
+        assert!((wingtip_height_m(&sample, 2.0) - 9.0).abs() < 1e-12);
+        sample.pitch_deg = 60.0;
+        assert!((wingtip_height_m(&sample, 2.0) - 9.5).abs() < 1e-12);
+        let banked: Vec<TrajectorySample> = sinusoid()
+            .into_iter()
+            .map(|mut s| {
+                s.roll_deg = 30.0;
+                s.pitch_deg = 0.0;
+                s
+            })
+            .collect();
+        for c in detect_cycles(&banked, None, 1.0, 2.0) {
+            assert!((c.altitude_min_m - c.wingtip_min_m - 1.0).abs() < 1e-12);
+        }
+    }
+
     #[test]
     fn sustained_compares_last_with_middle_cycle() {
-        let mut cycles = detect_cycles(&sinusoid(), None, 1.0);
+        let mut cycles = detect_cycles(&sinusoid(), None, 1.0, 0.0);
         assert!(cycles.len() >= 4, "{} cycles", cycles.len());
         assert!(is_sustained(&cycles, true, 0.02));
         assert!(!is_sustained(&cycles[..3], true, 0.02));
@@ -485,6 +541,7 @@ mod tests {
                 start_s: 10.0 * index as f64,
                 period_s: 10.0,
                 altitude_min_m: 10.0,
+                wingtip_min_m: 9.0,
                 altitude_max_m: 20.0,
                 airspeed_min_mps: 8.0,
                 airspeed_max_mps: 12.0,

@@ -502,7 +502,8 @@ impl Prepared<'_> {
                 }
             }
         };
-        summarise(&loaded.scenario, model_name, flown, mass_kg)
+        let half_span_m = 0.5 * loaded.airframe.reference_geometry().span_m;
+        summarise(&loaded.scenario, model_name, flown, (mass_kg, half_span_m))
     }
 }
 

@@ -228,10 +228,7 @@ fn the_six_dof_tracker_flies_the_bottom_of_the_cycle_within_a_metre_of_its_floor
         .trajectory
         .iter()
         .filter(|s| s.phase == "track")
-        .map(|s| {
-            let (roll, pitch) = (s.roll_deg.to_radians(), s.pitch_deg.to_radians());
-            s.altitude_m - half_span_m * (roll.sin() * pitch.cos()).abs()
-        })
+        .map(|s| soar_scenario::analysis::wingtip_height_m(s, half_span_m))
         .fold(f64::INFINITY, f64::min);
     assert!(
         lowest_wingtip_m > 3.048 - 1.0,

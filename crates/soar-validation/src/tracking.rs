@@ -131,8 +131,7 @@ fn thesis_rows(root: &Path, rows: &mut Vec<Row>) -> Result<(), ValidationError> 
         "the criterion of soar min-wind; from the thesis' powered start",
     ));
     let wingtip = |s: &soar_scenario::output::TrajectorySample| {
-        let (roll, pitch) = (s.roll_deg.to_radians(), s.pitch_deg.to_radians());
-        s.altitude_m - THESIS_HALF_SPAN_M * (roll.sin() * pitch.cos()).abs()
+        soar_scenario::analysis::wingtip_height_m(s, THESIS_HALF_SPAN_M)
     };
     let lowest_tip = tracked(&result).map(wingtip).fold(f64::INFINITY, f64::min);
     rows.push(

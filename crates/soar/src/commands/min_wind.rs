@@ -67,15 +67,24 @@ pub(crate) fn command(args: &MinWindArgs) -> ExitCode {
             );
             return ExitCode::from(super::EXIT_CONFIG);
         }
-        (None, Some(threshold), Some([lo, hi])) => println!(
-            "min wind:  {} = {} sustains {} cycles; bracket [{}, {}] after {} runs",
-            result.param,
-            threshold,
-            result.cycles,
-            lo,
-            hi,
-            result.evaluations.len()
-        ),
+        (None, Some(threshold), Some([lo, hi])) => {
+            println!(
+                "min wind:  {} = {} sustains {} cycles; bracket [{}, {}] after {} runs",
+                result.param,
+                threshold,
+                result.cycles,
+                lo,
+                hi,
+                result.evaluations.len()
+            );
+            // The lowest point flown at the threshold, to set against the optimum for it.
+            let at_threshold = result.evaluations.iter().find(|e| e.value == threshold);
+            if let Some((Some(cg), Some(tip))) =
+                at_threshold.map(|e| (e.cycle_altitude_min_m, e.cycle_wingtip_min_m))
+            {
+                println!("lowest:    CG {cg:.3} m, wingtip {tip:.3} m over its cycles");
+            }
+        }
         _ => {}
     }
     if !args.quiet {
