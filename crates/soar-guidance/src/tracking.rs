@@ -921,6 +921,8 @@ impl SixDofCycleTracker {
         let limits = config.sideslip;
         let (p, r) = (o.body_rates_radps.x, o.body_rates_radps.z);
         let v = o.airspeed_mps.max(1.0);
+        // Floored at cos 84° (assumed): the coordination is meaningless in a deep stall, and the
+        // floor keeps r_c finite there instead of dividing by cos 90° = 0.
         let cos_alpha = o.alpha_rad.cos().max(0.1);
         let r_c = p * o.alpha_rad.tan()
             + STANDARD_GRAVITY_MPS2 * o.pitch_rad.cos() * o.roll_rad.sin() / (v * cos_alpha);

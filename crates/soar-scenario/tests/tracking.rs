@@ -27,19 +27,49 @@ fn run(name: &str, set: &[&str]) -> Result<RunResult, ScenarioError> {
 const SACHS: &str = "sachs-albatross-optimal.ron";
 const THESIS: &str = "thesis-albatross-uav-optimal.ron";
 
-/// The Sachs reference cycle's period, from the optimizer directly.
-fn sachs_period_s() -> f64 {
-    let loaded = load_scenario(&scenario_path(SACHS), &[]).unwrap();
-    let request = CycleRequest {
-        objective: CycleObjective::MinWind,
-        lowest_altitude_m: 1.5,
-        wingtip_clearance: false,
-        lift_coefficient_max: Some(1.5),
-        bank_max_rad: 70f64.to_radians(),
-    };
-    soar_scenario::optimal::reference_cycle(&loaded, &request)
+/// The period of the reference cycle `request` asks of scenario `name`, from the optimizer
+/// directly.
+fn reference_period_s(name: &str, request: &CycleRequest) -> f64 {
+    let loaded = load_scenario(&scenario_path(name), &[]).unwrap();
+    soar_scenario::optimal::reference_cycle(&loaded, request)
         .unwrap()
         .period_s()
+}
+
+/// The Sachs reference cycle's period.
+fn sachs_period_s() -> f64 {
+    reference_period_s(
+        SACHS,
+        &CycleRequest {
+            objective: CycleObjective::MinWind,
+            lowest_altitude_m: 1.5,
+            wingtip_clearance: false,
+            lift_coefficient_max: Some(1.5),
+            bank_max_rad: 70f64.to_radians(),
+        },
+    )
+}
+
+/// Flies `name` from the displaced start `set` and checks that it completes at least
+/// `min_cycles` captured cycles, each within 10 % of `period_s`; the result, for further checks.
+fn rejoins(name: &str, set: &[&str], period_s: f64, min_cycles: usize) -> RunResult {
+    let result = run(name, set).unwrap();
+    let s = &result.summary;
+    assert!(
+        matches!(s.end_reason, EndReason::Completed { .. }),
+        "{:?}",
+        s.end_reason
+    );
+    assert!(s.cycles.len() >= min_cycles, "{} cycles", s.cycles.len());
+    for c in &s.cycles {
+        assert!(
+            (c.period_s - period_s).abs() < 0.1 * period_s,
+            "cycle {} lasted {} s, the optimum {period_s} s",
+            c.index,
+            c.period_s
+        );
+    }
+    result
 }
 
 #[test]
@@ -47,30 +77,17 @@ fn a_start_displaced_from_the_cycle_rejoins_it() {
     // 8 m lower, 3 m/s slower and heading 90° off the scenario's start (which is itself not on
     // the cycle): the tracker's phase follows the aircraft, and once captured the cycles have the
     // optimum's period and never go below its 1.5-m floor by more than 0.3 m.
-    let period = sachs_period_s();
-    let result = run(
+    let result = rejoins(
         SACHS,
         &[
             "initial.altitude_m=12.0",
             "initial.airspeed_mps=13.0",
             "initial.heading_deg=90.0",
         ],
-    )
-    .unwrap();
-    let s = &result.summary;
-    assert!(
-        matches!(s.end_reason, EndReason::Completed { .. }),
-        "{:?}",
-        s.end_reason
+        sachs_period_s(),
+        15,
     );
-    assert!(s.cycles.len() >= 15, "{} cycles", s.cycles.len());
-    for c in &s.cycles {
-        assert!(
-            (c.period_s - period).abs() < 0.1 * period,
-            "cycle {} lasted {} s, the optimum {period} s",
-            c.index,
-            c.period_s
-        );
+    for c in &result.summary.cycles {
         assert!(
             c.altitude_min_m > 1.2,
             "cycle {}: {} m",
@@ -85,42 +102,27 @@ fn a_six_dof_start_displaced_from_the_cycle_rejoins_it() {
     // The thesis' UAV in the thesis' wind, started 7 m lower, 4 m/s slower and heading downwind
     // (the scenario starts upwind): the rigid body, too, is brought onto the cycle by the
     // phase, and once captured every cycle has the optimum's period within 10 %.
-    let loaded = load_scenario(&scenario_path(THESIS), &[]).unwrap();
-    let request = CycleRequest {
-        objective: CycleObjective::MinWind,
-        lowest_altitude_m: 3.048,
-        wingtip_clearance: true,
-        // The scenario's defaults: 0.1 below the airframe's CL_max of 1.3, 10° below 80°.
-        lift_coefficient_max: Some(1.2),
-        bank_max_rad: 70f64.to_radians(),
-    };
-    let period = soar_scenario::optimal::reference_cycle(&loaded, &request)
-        .unwrap()
-        .period_s();
-    let result = run(
+    let period = reference_period_s(
+        THESIS,
+        &CycleRequest {
+            objective: CycleObjective::MinWind,
+            lowest_altitude_m: 3.048,
+            wingtip_clearance: true,
+            // The scenario's defaults: 0.1 below the airframe's CL_max of 1.3, 10° below 80°.
+            lift_coefficient_max: Some(1.2),
+            bank_max_rad: 70f64.to_radians(),
+        },
+    );
+    rejoins(
         THESIS,
         &[
             "initial.altitude_m=8.0",
             "initial.airspeed_mps=16.0",
             "initial.heading_deg=270.0",
         ],
-    )
-    .unwrap();
-    let s = &result.summary;
-    assert!(
-        matches!(s.end_reason, EndReason::Completed { .. }),
-        "{:?}",
-        s.end_reason
+        period,
+        20,
     );
-    assert!(s.cycles.len() >= 20, "{} cycles", s.cycles.len());
-    for c in &s.cycles {
-        assert!(
-            (c.period_s - period).abs() < 0.1 * period,
-            "cycle {} lasted {} s, the optimum {period} s",
-            c.index,
-            c.period_s
-        );
-    }
 }
 
 #[test]

@@ -495,7 +495,13 @@ fn timed_independent_halves(
             .collect();
         workers
             .into_iter()
-            .map(|w| w.join().unwrap_or(Ok(f64::NAN)))
+            .map(|w| {
+                w.join().unwrap_or_else(|_| {
+                    Err(ValidationError::Model(
+                        "a sweep worker of the machine-ceiling timing panicked".into(),
+                    ))
+                })
+            })
             .collect()
     });
     for r in results {
