@@ -11,9 +11,10 @@
 //! Each is timed [`RUNS`] times, alternating, whole process (wall clock around the process,
 //! interpreter start, loading and writing included) and loop only (soar: the runner's
 //! `wall_time_s` in summary.json; JSBSim: the driver's clock around its `run()` loop); the
-//! medians give real-time factors (simulated s per wall-clock s) and their ratio. The result goes
-//! to `target/jsbsim-bench/results.json`, from which the validation report's section 7 takes its
-//! "soar / JSBSim" rows.
+//! medians give real-time factors (simulated s per wall-clock s) and their ratio, beside the
+//! smallest and largest ratio of one pair of runs (how much the machine's speed moved). The
+//! result goes to `target/jsbsim-bench/results.json`, from which the validation report's
+//! section 7 takes its "soar / JSBSim" rows.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -101,6 +102,25 @@ fn factors(timings: &[Timing]) -> Factors {
         ),
         loop_only: median(timings.iter().map(|t| t.simulated_s / t.loop_s).collect()),
     }
+}
+
+/// The smallest and largest soar/JSBSim ratio of one alternating pair of runs, whole process and
+/// loop only: how far the machine's speed moved during the measurement (a short soar run sees
+/// more of its fluctuations than a second-long JSBSim run).
+fn pair_ratio_ranges(soar: &[Timing], jsbsim: &[Timing]) -> ([f64; 2], [f64; 2]) {
+    let range = |ratio: &dyn Fn(&Timing, &Timing) -> f64| {
+        soar.iter()
+            .zip(jsbsim)
+            .map(|(s, j)| ratio(s, j))
+            .fold([f64::INFINITY, f64::NEG_INFINITY], |[lo, hi], r| {
+                [lo.min(r), hi.max(r)]
+            })
+    };
+    let factor = |t: &Timing, wall_s: f64| t.simulated_s / wall_s;
+    (
+        range(&|s, j| factor(s, s.process_s) / factor(j, j.process_s)),
+        range(&|s, j| factor(s, s.loop_s) / factor(j, j.loop_s)),
+    )
 }
 
 fn target_dir(root: &Path) -> PathBuf {
@@ -271,6 +291,11 @@ pub(crate) fn run(root: &Path) -> Result<()> {
         "  soar / JSBSim {:>41.1}× {:>11.1}×",
         ratio_process, ratio_loop
     );
+    let (pairs_process, pairs_loop) = pair_ratio_ranges(&soar_runs, &jsbsim_runs);
+    println!(
+        "  pair by pair {:>27.1}–{:.1}× {:>7.1}–{:.1}×",
+        pairs_process[0], pairs_process[1], pairs_loop[0], pairs_loop[1]
+    );
 
     let measured_unix_s = SystemTime::now()
         .duration_since(UNIX_EPOCH)
@@ -294,6 +319,8 @@ pub(crate) fn run(root: &Path) -> Result<()> {
         },
         "ratio_process": ratio_process,
         "ratio_loop": ratio_loop,
+        "pair_ratio_range_process": pairs_process,
+        "pair_ratio_range_loop": pairs_loop,
     });
     let path = scratch.join("results.json");
     std::fs::write(&path, serde_json::to_string_pretty(&results)? + "\n")
@@ -321,5 +348,11 @@ mod tests {
         let f = factors(&[t(1.0, 0.5), t(2.0, 1.0), t(4.0, 0.25)]);
         assert_eq!(f.process, 5.0);
         assert_eq!(f.loop_only, 20.0);
+        // soar 10/1 and 10/2 against JSBSim 10/10 and 10/40: pair ratios 10 and 20 (process),
+        // 20 and 40 (loop, 0.5 and 1 s against 10 and 40 s).
+        let (process, loop_only) =
+            pair_ratio_ranges(&[t(1.0, 0.5), t(2.0, 1.0)], &[t(10.0, 10.0), t(40.0, 40.0)]);
+        assert_eq!(process, [10.0, 20.0]);
+        assert_eq!(loop_only, [20.0, 40.0]);
     }
 }

@@ -306,13 +306,19 @@ fn jsbsim_rows(root: &Path) -> Vec<Row> {
         .and_then(serde_json::Value::as_str)
         .unwrap_or("?");
     let runs = number("/runs").unwrap_or(0.0);
-    let note = |what: &str, soar: &str, jsbsim: &str| {
+    // The spread of the ratio over the alternating pairs, when the bench recorded it.
+    let pairs = |range: &str| match (number(&format!("{range}/0")), number(&format!("{range}/1"))) {
+        (Some(lo), Some(hi)) => format!("; pair by pair {lo:.1}–{hi:.1}×"),
+        _ => String::new(),
+    };
+    let note = |what: &str, soar: &str, jsbsim: &str, range: &str| {
         format!(
             "{what}, median of {runs:.0} alternating runs each: soar {} (thesis log-shear \
              scenario, outputs written) against JSBSim {version} {} (c172x under its autopilot \
-             at 120 Hz, output off); {machine}; measured {age_h:.1} h before this report",
+             at 120 Hz, output off){}; {machine}; measured {age_h:.1} h before this report",
             factor(soar),
-            factor(jsbsim)
+            factor(jsbsim),
+            pairs(range)
         )
     };
     vec![
@@ -326,6 +332,7 @@ fn jsbsim_rows(root: &Path) -> Vec<Row> {
                 "whole process",
                 "/soar/realtime_factor_process",
                 "/jsbsim/realtime_factor_process",
+                "/pair_ratio_range_process",
             ),
         )
         .machine_dependent(),
@@ -339,6 +346,7 @@ fn jsbsim_rows(root: &Path) -> Vec<Row> {
                 "loop only",
                 "/soar/realtime_factor_loop",
                 "/jsbsim/realtime_factor_loop",
+                "/pair_ratio_range_loop",
             ),
         )
         .machine_dependent(),
@@ -651,7 +659,8 @@ mod tests {
                 "soar": {"realtime_factor_process": 6000.0, "realtime_factor_loop": 8000.0},
                 "jsbsim": {"version": "1.3.3", "realtime_factor_process": 500.0,
                            "realtime_factor_loop": 640.0},
-                "ratio_process": 12.0, "ratio_loop": 12.5}"#,
+                "ratio_process": 12.0, "ratio_loop": 12.5,
+                "pair_ratio_range_process": [10.5, 13.0]}"#,
         )
         .unwrap();
         let rows = jsbsim_rows(&root);
@@ -662,5 +671,12 @@ mod tests {
         assert_eq!(rows[1].soar_value, Some(12.5));
         assert!(rows[0].note.contains("soar 6000×") && rows[0].note.contains("JSBSim 1.3.3 500×"));
         assert!(rows[1].note.contains("test CPU"), "{}", rows[1].note);
+        // The pair-by-pair range where the bench recorded it, and nothing where it did not.
+        assert!(
+            rows[0].note.contains("pair by pair 10.5–13.0×"),
+            "{}",
+            rows[0].note
+        );
+        assert!(!rows[1].note.contains("pair by pair"), "{}", rows[1].note);
     }
 }
