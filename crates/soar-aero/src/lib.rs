@@ -53,7 +53,9 @@ pub const RATE_FADE_AIRSPEED_MPS: f64 = 0.5;
 pub fn nondimensional_rate(rate_radps: f64, length_m: f64, airspeed_mps: f64) -> f64 {
     let v = airspeed_mps.abs();
     if v >= RATE_FADE_AIRSPEED_MPS {
-        rate_radps * length_m / (2.0 * v)
+        // `0.5/v` rather than a division by `2v`: a model's three rates share that one quotient
+        // (the compiler computes it once when they are inlined together).
+        rate_radps * length_m * (0.5 / v)
     } else {
         rate_radps * length_m * v / (2.0 * RATE_FADE_AIRSPEED_MPS * RATE_FADE_AIRSPEED_MPS)
     }

@@ -14,6 +14,7 @@ mod ode;
 mod point_mass;
 mod propulsion;
 mod rigid_body;
+pub mod trig;
 mod trim;
 
 pub use condition::FlightCondition;
@@ -23,9 +24,9 @@ pub use geodetic::GeodeticOrigin;
 pub use gravity::{GravityModel, STANDARD_GRAVITY_MPS2};
 pub use mass::MassProperties;
 pub use model::{
-    Dynamics, DynamicsSystem, MAX_WIND_JUMPS_PER_CALL, WIND_JUMP_LOCATE_ITERATIONS,
+    Dynamics, DynamicsSystem, IntervalStart, MAX_WIND_JUMPS_PER_CALL, WIND_JUMP_LOCATE_ITERATIONS,
     WIND_JUMP_LOCATE_TOLERANCE, WorkIntegrals, propagate, propagate_across_wind_jumps,
-    propagate_with_work,
+    propagate_across_wind_jumps_from, propagate_with_work,
 };
 pub use observe::{AirData, EnergyState, EulerAngles, FlightSnapshot, PowerBudget};
 pub use ode::{

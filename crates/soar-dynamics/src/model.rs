@@ -80,6 +80,30 @@ pub trait Dynamics {
         self.snapshot(time_s, state, controls, env)
     }
 
+    /// [`Dynamics::snapshot_with_controls`] and [`Dynamics::derivative`] of the same instant
+    /// under the same `controls`: what a closed loop needs at each controller instant, the
+    /// snapshot to record and the derivative as the next interval's first integrator stage
+    /// ([`IntervalStart::derivative`]). The default evaluates the two apart; the 6-DoF model
+    /// takes the derivative from the loads its snapshot has just computed.
+    ///
+    /// The derivative is the one at `state` as given. An integrator's own first stage reads the
+    /// state back from its vector ([`Dynamics::state_from_vector`]): the same state for a model
+    /// whose vector holds it as it is, and for the 6-DoF model the same to the rounding of
+    /// renormalising a unit quaternion again.
+    fn snapshot_and_derivative_with_controls<A: Atmosphere + ?Sized, W: WindField + ?Sized>(
+        &self,
+        observed: &FlightSnapshot,
+        time_s: f64,
+        state: &Self::State,
+        controls: &Self::Controls,
+        env: &Environment<'_, A, W>,
+    ) -> (FlightSnapshot, Self::Vector) {
+        (
+            self.snapshot_with_controls(observed, time_s, state, controls, env),
+            self.derivative(time_s, state, controls, env),
+        )
+    }
+
     /// The position of a state, NED, m, with which [`propagate_across_wind_jumps`] finds where a
     /// flight crosses a discontinuity of the wind. The default, `None`, leaves a model's
     /// crossings to its integrator (no location, no jump map); every model of this crate gives
@@ -204,15 +228,49 @@ pub fn propagate<M: Dynamics, A: Atmosphere + ?Sized, W: WindField + ?Sized>(
     env: &Environment<'_, A, W>,
     t1_s: f64,
 ) -> Result<(M::State, IntegratorStats), IntegrationFailure<M::State>> {
+    let start = IntervalStart {
+        time_s: t0_s,
+        state,
+        derivative: None,
+    };
+    propagate_from(model, integrator, start, controls, env, t1_s)
+}
+
+/// Where an integration interval starts: its time and state, and — when the caller already has
+/// it — the state derivative there under the interval's controls ([`Dynamics::derivative`] at
+/// `(time_s, state)`), which the integrator then takes as its first stage instead of evaluating
+/// it ([`Integrator::advance_from_derivative`]).
+#[derive(Debug, Clone, Copy)]
+pub struct IntervalStart<'s, S, V> {
+    /// Start time, s.
+    pub time_s: f64,
+    /// The state at `time_s`.
+    pub state: &'s S,
+    /// The derivative at `(time_s, state)` under the interval's controls, if known.
+    pub derivative: Option<V>,
+}
+
+/// [`propagate`] from an [`IntervalStart`].
+fn propagate_from<M: Dynamics, A: Atmosphere + ?Sized, W: WindField + ?Sized>(
+    model: &M,
+    integrator: &mut Integrator,
+    start: IntervalStart<'_, M::State, M::Vector>,
+    controls: &M::Controls,
+    env: &Environment<'_, A, W>,
+    t1_s: f64,
+) -> Result<(M::State, IntegratorStats), IntegrationFailure<M::State>> {
     let mut system = DynamicsSystem {
         model,
         controls,
         env: *env,
     };
-    integrator
-        .advance(&mut system, t0_s, model.to_vector(state), t1_s)
-        .map(|(y, stats)| (model.state_from_vector(&y), stats))
-        .map_err(|f| f.map_state(|y| model.state_from_vector(&y)))
+    let y0 = model.to_vector(start.state);
+    match start.derivative {
+        Some(k1) => integrator.advance_from_derivative(&mut system, start.time_s, y0, k1, t1_s),
+        None => integrator.advance(&mut system, start.time_s, y0, t1_s),
+    }
+    .map(|(y, stats)| (model.state_from_vector(&y), stats))
+    .map_err(|f| f.map_state(|y| model.state_from_vector(&y)))
 }
 
 /// As [`propagate`], also integrating the power budget as four extra states with the same
@@ -321,12 +379,45 @@ pub fn propagate_across_wind_jumps<M: Dynamics, A: Atmosphere + ?Sized, W: WindF
     env: &Environment<'_, A, W>,
     t1_s: f64,
 ) -> Result<(M::State, IntegratorStats), IntegrationFailure<M::State>> {
+    let start = IntervalStart {
+        time_s: t0_s,
+        state,
+        derivative: None,
+    };
+    propagate_across_wind_jumps_from(model, integrator, start, controls, env, t1_s)
+}
+
+/// [`propagate_across_wind_jumps`] from an [`IntervalStart`]: a derivative given there is the
+/// first integration's first stage (the integrations after a jump start from states of their
+/// own).
+///
+/// # Errors
+/// As [`propagate`].
+pub fn propagate_across_wind_jumps_from<
+    M: Dynamics,
+    A: Atmosphere + ?Sized,
+    W: WindField + ?Sized,
+>(
+    model: &M,
+    integrator: &mut Integrator,
+    interval_start: IntervalStart<'_, M::State, M::Vector>,
+    controls: &M::Controls,
+    env: &Environment<'_, A, W>,
+    t1_s: f64,
+) -> Result<(M::State, IntegratorStats), IntegrationFailure<M::State>> {
+    let t0_s = interval_start.time_s;
+    let mut start_derivative = interval_start.derivative;
     let mut total = IntegratorStats::default();
     let mut t_start = t0_s;
-    let mut start = *state;
+    let mut start = *interval_start.state;
     let tolerance_s = WIND_JUMP_LOCATE_TOLERANCE * (t1_s - t0_s).abs();
     for _ in 0..MAX_WIND_JUMPS_PER_CALL {
-        let (end, stats) = propagate(model, integrator, t_start, &start, controls, env, t1_s)?;
+        let from = IntervalStart {
+            time_s: t_start,
+            state: &start,
+            derivative: start_derivative.take(),
+        };
+        let (end, stats) = propagate_from(model, integrator, from, controls, env, t1_s)?;
         add_stats(&mut total, &stats);
         let crossing = |a: &M::State, b: &M::State, t: f64| {
             let (pa, pb) = (model.position_ned_m(a)?, model.position_ned_m(b)?);

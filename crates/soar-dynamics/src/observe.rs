@@ -168,7 +168,10 @@ pub(crate) fn flight_path_and_heading(velocity_air_ned_mps: &Vector3<f64>) -> (f
     let speed = velocity_air_ned_mps.norm();
     if speed > 0.0 {
         let gamma = (-velocity_air_ned_mps.z / speed).clamp(-1.0, 1.0).asin();
-        (gamma, velocity_air_ned_mps.y.atan2(velocity_air_ned_mps.x))
+        (
+            gamma,
+            crate::trig::atan2(velocity_air_ned_mps.y, velocity_air_ned_mps.x),
+        )
     } else {
         (0.0, 0.0)
     }

@@ -337,16 +337,25 @@ fn rk_step<T: ButcherTableau, V: OdeVector, S: OdeSystem<V>>(
 /// result is bit-identical; but without the tableau loop's zero tests, the seven-stage array
 /// filled with copies of `y`, and the error estimate a fixed step throws away, which together
 /// cost about as much as the 6-DoF derivative's own arithmetic.
+///
+/// `first`, when given, is the derivative at `(t, y)` and replaces the first evaluation.
 #[inline]
 fn rk4_step<V: OdeVector, S: OdeSystem<V>>(
     system: &mut S,
     t: f64,
     y: &V,
     h: f64,
+    first: Option<V>,
     stats: &mut IntegratorStats,
 ) -> V {
     let [a1, a2, a3] = [Rk4::A[1][0], Rk4::A[2][1], Rk4::A[3][2]];
-    let k1 = system.derivative(t + Rk4::C[0] * h, y);
+    let k1 = match first {
+        Some(k1) => k1,
+        None => {
+            stats.evaluations += 1;
+            system.derivative(t + Rk4::C[0] * h, y)
+        }
+    };
     let mut y2 = *y;
     y2.axpy(h * a1, &k1);
     let k2 = system.derivative(t + Rk4::C[1] * h, &y2);
@@ -356,7 +365,7 @@ fn rk4_step<V: OdeVector, S: OdeSystem<V>>(
     let mut y4 = *y;
     y4.axpy(h * a3, &k3);
     let k4 = system.derivative(t + Rk4::C[3] * h, &y4);
-    stats.evaluations += 4;
+    stats.evaluations += 3;
     let mut y_new = *y;
     y_new.axpy(h * Rk4::B[0], &k1);
     y_new.axpy(h * Rk4::B[1], &k2);
@@ -417,6 +426,36 @@ impl Integrator {
         y0: V,
         t1_s: f64,
     ) -> Result<(V, IntegratorStats), IntegrationFailure<V>> {
+        self.advance_from(system, t0_s, y0, None, t1_s)
+    }
+
+    /// As [`Integrator::advance`], given the derivative at the start, `f(t0_s, y0)`, which
+    /// becomes the first step's first stage instead of being evaluated: a caller that has just
+    /// evaluated it (a closed loop, from the loads of the snapshot it logs) saves one evaluation
+    /// per call. The result is the one `advance` gives when `start_derivative` is exactly the
+    /// system's derivative there.
+    ///
+    /// # Errors
+    /// As [`Integrator::advance`].
+    pub fn advance_from_derivative<V: OdeVector, S: OdeSystem<V>>(
+        &mut self,
+        system: &mut S,
+        t0_s: f64,
+        y0: V,
+        start_derivative: V,
+        t1_s: f64,
+    ) -> Result<(V, IntegratorStats), IntegrationFailure<V>> {
+        self.advance_from(system, t0_s, y0, Some(start_derivative), t1_s)
+    }
+
+    fn advance_from<V: OdeVector, S: OdeSystem<V>>(
+        &mut self,
+        system: &mut S,
+        t0_s: f64,
+        y0: V,
+        start_derivative: Option<V>,
+        t1_s: f64,
+    ) -> Result<(V, IntegratorStats), IntegrationFailure<V>> {
         let before = self.stats;
         let fail = |error, t, y| IntegrationFailure {
             error,
@@ -444,20 +483,26 @@ impl Integrator {
         if span == 0.0 {
             return Ok((y0, IntegratorStats::default()));
         }
+        let start = (y0, start_derivative);
         let y = match self.spec {
-            IntegratorSpec::Rk4 { dt_s } => self.fixed(system, t0_s, y0, t1_s, dt_s, rk4_step),
-            IntegratorSpec::Euler { dt_s } => {
-                self.fixed(system, t0_s, y0, t1_s, dt_s, |system, t, y, h, stats| {
-                    rk_step::<Euler, V, S>(system, t, y, h, None, stats).0
-                })
-            }
+            IntegratorSpec::Rk4 { dt_s } => self.fixed(system, t0_s, start, t1_s, dt_s, rk4_step),
+            IntegratorSpec::Euler { dt_s } => self.fixed(
+                system,
+                t0_s,
+                start,
+                t1_s,
+                dt_s,
+                |system, t, y, h, first, stats| {
+                    rk_step::<Euler, V, S>(system, t, y, h, first, stats).0
+                },
+            ),
             IntegratorSpec::DormandPrince {
                 rtol,
                 atol,
                 dt_max_s,
                 dt_min_s,
                 ..
-            } => self.adaptive(system, t0_s, y0, t1_s, rtol, atol, dt_max_s, dt_min_s),
+            } => self.adaptive(system, t0_s, start, t1_s, rtol, atol, dt_max_s, dt_min_s),
         }?;
         let after = self.stats;
         Ok((
@@ -470,15 +515,16 @@ impl Integrator {
         ))
     }
 
-    /// `n` equal steps of a fixed-step method `step(system, t, y, h, stats) → y(t + h)`.
+    /// `n` equal steps of a fixed-step method `step(system, t, y, h, first, stats) → y(t + h)`
+    /// from `(y0, f(t0, y0) if known)`; `first` is the known derivative, for the first step only.
     fn fixed<V: OdeVector, S: OdeSystem<V>>(
         &mut self,
         system: &mut S,
         t0_s: f64,
-        y0: V,
+        (y0, mut first): (V, Option<V>),
         t1_s: f64,
         dt_s: f64,
-        step: impl Fn(&mut S, f64, &V, f64, &mut IntegratorStats) -> V,
+        step: impl Fn(&mut S, f64, &V, f64, Option<V>, &mut IntegratorStats) -> V,
     ) -> Result<V, IntegrationFailure<V>> {
         let span = t1_s - t0_s;
         let steps = ((span / dt_s) * (1.0 - STEP_COUNT_SLACK)).ceil().max(1.0);
@@ -487,7 +533,7 @@ impl Integrator {
         let mut y = y0;
         let mut t = t0_s;
         for i in 0..n {
-            let mut y_new = step(system, t, &y, h, &mut self.stats);
+            let mut y_new = step(system, t, &y, h, first.take(), &mut self.stats);
             let t_new = if i + 1 == n {
                 t1_s
             } else {
@@ -515,7 +561,7 @@ impl Integrator {
         &mut self,
         system: &mut S,
         t0_s: f64,
-        y0: V,
+        (y0, start_derivative): (V, Option<V>),
         t1_s: f64,
         rtol: f64,
         atol: f64,
@@ -528,8 +574,9 @@ impl Integrator {
         let mut h = self.next_dt_s.clamp(dt_min_s, dt_max_s);
         // First same as last: Dormand–Prince's 7th stage is the derivative at the accepted
         // state, which is the next step's first stage (the projection does not change the
-        // derivative, see `OdeSystem::project`); a rejected step keeps its first stage.
-        let mut k_first: Option<V> = None;
+        // derivative, see `OdeSystem::project`); a rejected step keeps its first stage. The
+        // first step starts from the caller's derivative when given.
+        let mut k_first: Option<V> = start_derivative;
         loop {
             let remaining = t1_s - t;
             // Land exactly on t1: take the remainder when it is shorter than the step (or only
@@ -644,12 +691,54 @@ mod tests {
         let mut y = SVector::<f64, 3>::new(0.7, -1.3, 0.4);
         let mut t = 0.1;
         for h in [0.01, 0.37, 1e-5, 2.5] {
-            let a = rk4_step(&mut sys, t, &y, h, &mut stats);
+            let a = rk4_step(&mut sys, t, &y, h, None, &mut stats);
             let (b, _, _, _) = rk_step::<Rk4, _, _>(&mut sys, t, &y, h, None, &mut stats);
             assert_eq!(a, b, "h = {h}");
             (t, y) = (t + h, a);
         }
         assert_eq!(stats.evaluations, 32);
+    }
+
+    #[test]
+    fn a_given_start_derivative_saves_one_evaluation_and_changes_nothing() {
+        // For each integrator: from the system's own derivative at the start, the same state
+        // bit for bit, and one evaluation fewer per call.
+        let f = |t: f64, y: &SVector<f64, 3>| {
+            SVector::<f64, 3>::new(y[1] * y[2].sin(), -y[0] + t.cos(), y[0] * y[1] - 0.3 * y[2])
+        };
+        let y0 = SVector::<f64, 3>::new(0.7, -1.3, 0.4);
+        for spec in [
+            IntegratorSpec::Rk4 { dt_s: 0.01 },
+            IntegratorSpec::Euler { dt_s: 0.01 },
+            IntegratorSpec::DormandPrince {
+                rtol: 1e-9,
+                atol: 1e-9,
+                dt_initial_s: 0.01,
+                dt_max_s: 0.5,
+                dt_min_s: 1e-9,
+            },
+        ] {
+            let (mut plain, mut given) = (
+                Integrator::new(spec).unwrap(),
+                Integrator::new(spec).unwrap(),
+            );
+            let mut t = 0.1;
+            let mut y = y0;
+            for t1 in [0.13, 0.5, 0.5001, 2.0] {
+                let (a, stats_a) = plain.advance(&mut FnSystem(f), t, y, t1).unwrap();
+                let (b, stats_b) = given
+                    .advance_from_derivative(&mut FnSystem(f), t, y, f(t, &y), t1)
+                    .unwrap();
+                assert_eq!(a, b, "{spec:?} to {t1}");
+                assert_eq!(
+                    stats_b.evaluations + 1,
+                    stats_a.evaluations,
+                    "{spec:?} to {t1}"
+                );
+                assert_eq!(stats_b.accepted_steps, stats_a.accepted_steps);
+                (t, y) = (t1, a);
+            }
+        }
     }
 
     #[test]

@@ -213,6 +213,9 @@ pub struct ScheduledSolution {
 #[derive(Debug, Clone, PartialEq)]
 pub struct PointMassModel {
     mass_kg: f64,
+    /// 1/m, kg⁻¹: forces become accelerations by a multiplication, where three divisions (each
+    /// several times slower) would be in every derivative.
+    inverse_mass_per_kg: f64,
     area_m2: f64,
     polar: QuadraticPolar,
     propulsion: AnyPropulsion,
@@ -280,6 +283,7 @@ impl PointMassModel {
         }
         Ok(Self {
             mass_kg,
+            inverse_mass_per_kg: 1.0 / mass_kg,
             area_m2,
             polar,
             propulsion,
@@ -422,7 +426,7 @@ impl PointMassModel {
             e_g,
             e_p,
         } = loads.axes;
-        let m = self.mass_kg;
+        let inverse_mass = self.inverse_mass_per_kg;
         let g = loads.gravity_mps2;
         let (smu, cmu) = loads.bank_rad.sin_cos();
         let wr = loads.wind_rate_ned_mps2;
@@ -433,9 +437,9 @@ impl PointMassModel {
         } else {
             cg.min(-POINT_MASS_MIN_COS_GAMMA)
         };
-        let v_dot = (loads.thrust_n - loads.drag_n) / m - g * sg - wr.dot(&e_v);
-        let gamma_dot = (loads.lift_n * cmu / m - g * cg - wr.dot(&e_g)) / v_div;
-        let psi_dot = (loads.lift_n * smu / m - wr.dot(&e_p)) / (v_div * cg_div);
+        let v_dot = (loads.thrust_n - loads.drag_n) * inverse_mass - g * sg - wr.dot(&e_v);
+        let gamma_dot = (loads.lift_n * cmu * inverse_mass - g * cg - wr.dot(&e_g)) / v_div;
+        let psi_dot = (loads.lift_n * smu * inverse_mass - wr.dot(&e_p)) / (v_div * cg_div);
         (
             e_v * v + loads.wind.velocity_ned_mps,
             v_dot,

@@ -12,7 +12,7 @@
 //! §13.6 on gust gradients): with `J_b = Rᵀ·J·R` the wind Jacobian in body axes,
 //! `p_air = p − ∂w_b/∂y_b`, `q_air = q + ∂w_b/∂x_b`, `r_air = r − ∂v_b/∂x_b`.
 
-use nalgebra::{Matrix3, Quaternion, SVector, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Quaternion, Rotation3, SVector, UnitQuaternion, Vector3};
 use soar_aero::{
     AeroCoefficients, AeroInput, AeroModel, AirframeFile, AnyAeroModel, BodyCoefficients,
     ControlDeflections, PropulsionData,
@@ -28,6 +28,7 @@ use crate::observe::{
     flight_path_and_heading,
 };
 use crate::propulsion::{AnyPropulsion, PowerOverAirspeed, Propulsion};
+use crate::trig;
 
 /// Below this airspeed the aerodynamic model is not called and the aerodynamic force and moment
 /// are zero: assumed, because at 1e-6 m/s the dynamic pressure is below 1e-12 Pa (forces far
@@ -61,7 +62,26 @@ impl RigidBodyState {
 
     /// 3-2-1 Euler angles of the attitude.
     pub fn euler(&self) -> EulerAngles {
-        let (roll_rad, pitch_rad, yaw_rad) = self.attitude_body_to_ned.euler_angles();
+        euler_from_body_to_ned(&self.attitude_body_to_ned.to_rotation_matrix().into_inner())
+    }
+}
+
+/// 3-2-1 Euler angles of a body→NED rotation matrix `R`: φ = atan2(R₃₂, R₃₃), θ = −asin(R₃₁),
+/// ψ = atan2(R₂₁, R₁₁), the angles of nalgebra's `Rotation3::euler_angles` to rounding. That
+/// divides the four entries by cos θ > 0 first, which leaves both arctangents unchanged; they are
+/// taken here without it and in quotient form ([`trig::atan2`]). At the poles (|R₃₁| = 1,
+/// where roll and yaw are one angle) nalgebra's convention is kept by calling it.
+#[inline]
+fn euler_from_body_to_ned(r: &Matrix3<f64>) -> EulerAngles {
+    let sin_pitch = -r[(2, 0)];
+    if sin_pitch.abs() < 1.0 {
+        EulerAngles {
+            roll_rad: trig::atan2(r[(2, 1)], r[(2, 2)]),
+            pitch_rad: sin_pitch.asin(),
+            yaw_rad: trig::atan2(r[(1, 0)], r[(0, 0)]),
+        }
+    } else {
+        let (roll_rad, pitch_rad, yaw_rad) = Rotation3::from_matrix_unchecked(*r).euler_angles();
         EulerAngles {
             roll_rad,
             pitch_rad,
@@ -87,6 +107,9 @@ pub struct SurfaceControls {
 pub struct Airframe<A, P = AnyPropulsion> {
     mass: MassProperties,
     inertia_inverse_body: Matrix3<f64>,
+    /// 1/m, kg⁻¹: the specific force is the force times it, three multiplications where three
+    /// divisions (each several times slower) would be in every derivative.
+    inverse_mass_per_kg: f64,
     aero: A,
     propulsion: P,
 }
@@ -164,6 +187,7 @@ impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
         Ok(Self {
             mass,
             inertia_inverse_body,
+            inverse_mass_per_kg: 1.0 / mass.mass_kg,
             aero,
             propulsion,
         })
@@ -229,7 +253,7 @@ impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
             // Roll of the 3-2-1 sequence from the rotation matrix: φ = atan2(R₃₂, R₃₃) (one atan2
             // instead of the full Euler-angle extraction), only for a model that reads it.
             let roll_rad = if self.aero.uses_bank() {
-                r[(2, 1)].atan2(r[(2, 2)])
+                trig::atan2(r[(2, 1)], r[(2, 2)])
             } else {
                 f64::NAN
             };
@@ -277,9 +301,9 @@ impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
         state: &RigidBodyState,
         loads: &RigidBodyLoads,
     ) -> SVector<f64, 13> {
-        let m = self.mass.mass_kg;
-        let specific_force_body =
-            (loads.aero_force_body_n + Vector3::new(loads.thrust_n, 0.0, 0.0)) / m;
+        let specific_force_body = (loads.aero_force_body_n
+            + Vector3::new(loads.thrust_n, 0.0, 0.0))
+            * self.inverse_mass_per_kg;
         let accel =
             loads.body_to_ned * specific_force_body + Vector3::new(0.0, 0.0, loads.gravity_mps2);
         let w = state.rates_body_radps;
@@ -320,9 +344,12 @@ fn body_coefficients(
     velocity_air_body_mps: &Vector3<f64>,
 ) -> BodyCoefficients {
     let (u, w) = (velocity_air_body_mps.x, velocity_air_body_mps.z);
-    let uw = u.hypot(w);
+    // √(u² + w²) rather than `hypot`: airspeeds are far from overflow and underflow, and the
+    // square root costs a third of glibc's `hypot` (which guards both).
+    let uw = (u * u + w * w).sqrt();
     let (cos_a, sin_a) = if uw > 0.0 {
-        (u / uw, w / uw)
+        let inverse = 1.0 / uw;
+        (u * inverse, w * inverse)
     } else {
         (1.0, 0.0)
     };
@@ -352,7 +379,9 @@ fn air_data_with_rotation<At: Atmosphere + ?Sized, W: WindField + ?Sized>(
     let speed = v_air_b.norm();
     let (alpha, beta) = if speed > 0.0 {
         (
-            v_air_b.z.atan2(v_air_b.x),
+            // The quotient form of atan2 (crate::trig): glibc's atan2 was the costliest call of
+            // the derivative.
+            trig::atan2(v_air_b.z, v_air_b.x),
             (v_air_b.y / speed).clamp(-1.0, 1.0).asin(),
         )
     } else {
@@ -403,16 +432,17 @@ impl<A: AeroModel, P: Propulsion> Dynamics for Airframe<A, P> {
         Some(state.position_ned_m)
     }
 
-    /// Renormalises the quaternion (`UnitQuaternion::new_normalize`); the integrators call this
-    /// after every accepted step, and every derivative evaluation sees a unit quaternion.
+    /// Renormalises the quaternion, `q·(1/|q|)` (one division and four products, where
+    /// `UnitQuaternion::new_normalize` divides four times: the same unit quaternion to rounding);
+    /// the integrators call this after every accepted step, and every derivative evaluation sees
+    /// a unit quaternion.
     #[inline]
     fn state_from_vector(&self, y: &SVector<f64, 13>) -> RigidBodyState {
+        let q = Quaternion::new(y[6], y[7], y[8], y[9]);
         RigidBodyState {
             position_ned_m: Vector3::new(y[0], y[1], y[2]),
             velocity_ned_mps: Vector3::new(y[3], y[4], y[5]),
-            attitude_body_to_ned: UnitQuaternion::new_normalize(Quaternion::new(
-                y[6], y[7], y[8], y[9],
-            )),
+            attitude_body_to_ned: UnitQuaternion::new_unchecked(q * (1.0 / q.norm())),
             rates_body_radps: Vector3::new(y[10], y[11], y[12]),
         }
     }
@@ -465,7 +495,7 @@ impl<A: AeroModel, P: Propulsion> Dynamics for Airframe<A, P> {
         let loads = self.loads(time_s, state, controls, env);
         let (gamma, psi) = flight_path_and_heading(&loads.air.velocity_air_ned_mps);
         let attitude = StateAttitude {
-            euler: state.euler(),
+            euler: euler_from_body_to_ned(&loads.body_to_ned),
             flight_path_air_rad: gamma,
             heading_air_rad: psi,
             energy: energy_state(
@@ -489,15 +519,37 @@ impl<A: AeroModel, P: Propulsion> Dynamics for Airframe<A, P> {
         controls: &SurfaceControls,
         env: &Environment<'_, At, W>,
     ) -> FlightSnapshot {
-        let r = state.attitude_body_to_ned.to_rotation_matrix().into_inner();
-        let loads = self.loads_in_air(state, controls, env, observed.air, r);
-        let attitude = StateAttitude {
+        let loads = self.loads_as_observed(observed, state, controls, env);
+        let attitude = StateAttitude::as_observed(observed);
+        self.snapshot_from_loads(time_s, state, controls, &loads, &attitude)
+    }
+
+    /// The snapshot's loads are the derivative's: one evaluation serves both.
+    fn snapshot_and_derivative_with_controls<At: Atmosphere + ?Sized, W: WindField + ?Sized>(
+        &self,
+        observed: &FlightSnapshot,
+        time_s: f64,
+        state: &RigidBodyState,
+        controls: &SurfaceControls,
+        env: &Environment<'_, At, W>,
+    ) -> (FlightSnapshot, SVector<f64, 13>) {
+        let loads = self.loads_as_observed(observed, state, controls, env);
+        let attitude = StateAttitude::as_observed(observed);
+        (
+            self.snapshot_from_loads(time_s, state, controls, &loads, &attitude),
+            self.derivative_from_loads(state, &loads),
+        )
+    }
+}
+
+impl StateAttitude {
+    fn as_observed(observed: &FlightSnapshot) -> Self {
+        Self {
             euler: observed.euler,
             flight_path_air_rad: observed.flight_path_air_rad,
             heading_air_rad: observed.heading_air_rad,
             energy: observed.energy,
-        };
-        self.snapshot_from_loads(time_s, state, controls, &loads, &attitude)
+        }
     }
 }
 
@@ -510,6 +562,20 @@ struct StateAttitude {
 }
 
 impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
+    /// The loads at `state` under `controls`, with the air data of `observed` (a snapshot of the
+    /// same state, whose air data do not depend on the controls): equal to [`Airframe::loads`].
+    #[inline]
+    fn loads_as_observed<At: Atmosphere + ?Sized, W: WindField + ?Sized>(
+        &self,
+        observed: &FlightSnapshot,
+        state: &RigidBodyState,
+        controls: &SurfaceControls,
+        env: &Environment<'_, At, W>,
+    ) -> RigidBodyLoads {
+        let r = state.attitude_body_to_ned.to_rotation_matrix().into_inner();
+        self.loads_in_air(state, controls, env, observed.air, r)
+    }
+
     fn snapshot_from_loads(
         &self,
         time_s: f64,
@@ -599,6 +665,35 @@ mod tests {
         let env = Environment::new(&Air, &wind, crate::GravityModel::default());
         let r = s.attitude_body_to_ned.to_rotation_matrix().into_inner();
         air_data_with_rotation(0.0, s, &env, &r).rates_air_body_radps
+    }
+
+    #[test]
+    fn euler_angles_match_nalgebra_to_rounding() {
+        // Over a grid of attitudes, pitch up to 89.9° and the poles themselves.
+        for roll_deg in (-180..=180).step_by(15) {
+            for pitch_deg in [-90.0, -89.9, -60.0, -5.0, 0.0, 30.0, 89.9, 90.0] {
+                for yaw_deg in (-180..=180).step_by(20) {
+                    let q = UnitQuaternion::from_euler_angles(
+                        f64::from(roll_deg).to_radians(),
+                        f64::to_radians(pitch_deg),
+                        f64::from(yaw_deg).to_radians(),
+                    );
+                    let s = state(q, Vector3::zeros());
+                    let (roll, pitch, yaw) = q.euler_angles();
+                    let e = s.euler();
+                    for (ours, theirs) in
+                        [(e.roll_rad, roll), (e.pitch_rad, pitch), (e.yaw_rad, yaw)]
+                    {
+                        // 1e-12 rad: roll and yaw are ill-conditioned next to the poles (at ±90°
+                        // the quaternion's own rounding decides the branch of both codes alike).
+                        assert!(
+                            (ours - theirs).abs() < 1e-12,
+                            "{e:?} vs {roll} {pitch} {yaw}"
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

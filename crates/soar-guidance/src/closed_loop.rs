@@ -15,10 +15,12 @@
 //!    controls themselves — describes one instant and the interval `[t_k, t_{k+1})` that follows
 //!    it), the observed snapshot of step 1, the controller status, the command and that log, and
 //!    may stop the run ([`ControlFlow::Break`] with a reason);
-//! 4. unless this was the last instant, [`propagate_across_wind_jumps`] integrates to `t_{k+1}`
-//!    with the controls held, applying the model's jump map where the path crosses a wind
-//!    discontinuity (docs/equations.md §4.4). An integration failure ends the loop with the last
-//!    good state.
+//! 4. unless this was the last instant, [`propagate_across_wind_jumps_from`] integrates to
+//!    `t_{k+1}` with the controls held, applying the model's jump map where the path crosses a
+//!    wind discontinuity (docs/equations.md §4.4). Its first stage is the derivative that step 3's
+//!    snapshot was evaluated with ([`Dynamics::snapshot_and_derivative_with_controls`]), so the
+//!    instant's state is evaluated once under the new controls. An integration failure ends the
+//!    loop with the last good state.
 //!
 //! The step handed to the controller is always `T`, also before a shortened last interval: the
 //! controller runs at its own fixed rate, as a sampled flight computer does.
@@ -27,8 +29,8 @@ use std::ops::ControlFlow;
 
 use soar_atmosphere::{Atmosphere, WindField};
 use soar_dynamics::{
-    Dynamics, Environment, FlightSnapshot, IntegrationFailure, Integrator,
-    propagate_across_wind_jumps,
+    Dynamics, Environment, FlightSnapshot, IntegrationFailure, Integrator, IntervalStart,
+    propagate_across_wind_jumps_from,
 };
 
 use crate::{Controller, ControllerStatus, Observation};
@@ -133,9 +135,9 @@ where
             let command = controller.update(&Observation::from_snapshot(&observed), period_s);
             let (new_controls, log) = convert(&command, &observed);
             controls = new_controls;
-            let snapshot = self
-                .model
-                .snapshot_with_controls(&observed, time_s, &state, &controls, self.env);
+            let (snapshot, start_derivative) = self.model.snapshot_and_derivative_with_controls(
+                &observed, time_s, &state, &controls, self.env,
+            );
             let is_last = time_s >= span.end_s - end_tolerance_s;
             let sample = LoopSample {
                 snapshot: &snapshot,
@@ -153,11 +155,15 @@ where
                 break LoopEnd::Completed;
             }
             let next_s = (span.start_s + period_s * (k + 1) as f64).min(span.end_s);
-            match propagate_across_wind_jumps(
+            let start = IntervalStart {
+                time_s,
+                state: &state,
+                derivative: Some(start_derivative),
+            };
+            match propagate_across_wind_jumps_from(
                 self.model,
                 self.integrator,
-                time_s,
-                &state,
+                start,
                 &controls,
                 self.env,
                 next_s,

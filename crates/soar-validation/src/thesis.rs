@@ -374,6 +374,12 @@ fn min_wind_rows(
         ))
     })?;
     let threshold_ftps = threshold / FOOT_M;
+    let r27 = &runs.log_shear_27;
+    let at_27 = if r27.summary.sustained {
+        "the settled cycle balances even at 27 ft/s (next row)"
+    } else {
+        "at 27 ft/s the settled cycle is marginal (next row)"
+    };
     rows.push(
         Row::compared(
             "thesis.min_wind.threshold",
@@ -384,12 +390,10 @@ fn min_wind_rows(
             threshold_ftps,
             0.5,
             Digits::Fixed(2),
-            "note 6: the criterion charges soar's settling transient; the settled cycle balances \
-             even at 27 ft/s (next row)",
+            format!("note 6: the criterion charges soar's settling transient; {at_27}"),
         )
         .drift(options.tol / FOOT_M),
     );
-    let r27 = &runs.log_shear_27;
     rows.push(
         Row::claim(
             "thesis.log_shear_27.sustained",
@@ -435,14 +439,31 @@ fn min_wind_rows(
             threshold_ftps
         ),
     });
+    let settled_at_27 = if r27.summary.sustained {
+        format!(
+            "judged on the settled cycles (the run summary's `sustained`), soar's cycle still \
+             balances at 27 ft/s, where the thesis' stalled, with its lowest point at {:.1} m",
+            r27.summary.altitude_min_m
+        )
+    } else {
+        format!(
+            "at 27 ft/s soar flies {} cycles without stalling, where the thesis' stalled, but \
+             judged on the settled cycles (the run summary's `sustained`) it is not sustained: \
+             {}. That verdict is marginal: it rests on the 2 % margin after 330 s of closed-loop \
+             flight whose lowest point is {:.1} m, and changes of the arithmetic at the level of \
+             rounding move it (the cheaper 6-DoF derivative of issue 17 turned the last cycle's \
+             +0.1 % into −3.4 %)",
+            r27.summary.cycles.len(),
+            r27.summary.sustained_reason,
+            r27.summary.altitude_min_m
+        )
+    };
     notes.push(format!(
         "**Note 6 (minimum wind).** `soar_research::min_wind` on `{LOG_SHEAR}`, param \
          `wind.reference.speed_mps`, bracket 4–30 m/s, tolerance {} m/s, 5 cycles, 2 % margin: \
          {:.3} m/s = {threshold_ftps:.2} ft/s against the thesis' 28.8 ft/s. The criterion compares \
-         cycle 5 with cycle 1 and so also charges soar's settling transient; judged on the settled \
-         cycles (the run summary's `sustained`), soar's cycle still balances at 27 ft/s, where \
-         the thesis' stalled, with only about 0.2 m between a wingtip and the surface. The two \
-         controllers differ (soar's lower turn is flown at the bottom of the shear, where the \
+         cycle 5 with cycle 1 and so also charges soar's settling transient; {settled_at_27}. The \
+         two controllers differ (soar's lower turn is flown at the bottom of the shear, where the \
          gradient pays most), so the thresholds belong to the controllers as much as to the \
          aircraft.",
         options.tol, threshold
