@@ -510,7 +510,8 @@ impl<A: AeroModel, P: Propulsion> Dynamics for Airframe<A, P> {
     }
 
     /// The air data, attitude and energy of `observed` are the state's, whatever the controls:
-    /// only the coefficients, forces and power are evaluated again.
+    /// only the coefficients, forces and power are evaluated again (the derivative the pair
+    /// below also returns is dropped, and with it its arithmetic once inlined).
     fn snapshot_with_controls<At: Atmosphere + ?Sized, W: WindField + ?Sized>(
         &self,
         observed: &FlightSnapshot,
@@ -519,12 +520,12 @@ impl<A: AeroModel, P: Propulsion> Dynamics for Airframe<A, P> {
         controls: &SurfaceControls,
         env: &Environment<'_, At, W>,
     ) -> FlightSnapshot {
-        let loads = self.loads_as_observed(observed, state, controls, env);
-        let attitude = StateAttitude::as_observed(observed);
-        self.snapshot_from_loads(time_s, state, controls, &loads, &attitude)
+        self.snapshot_and_derivative_with_controls(observed, time_s, state, controls, env)
+            .0
     }
 
     /// The snapshot's loads are the derivative's: one evaluation serves both.
+    #[inline]
     fn snapshot_and_derivative_with_controls<At: Atmosphere + ?Sized, W: WindField + ?Sized>(
         &self,
         observed: &FlightSnapshot,
@@ -533,23 +534,18 @@ impl<A: AeroModel, P: Propulsion> Dynamics for Airframe<A, P> {
         controls: &SurfaceControls,
         env: &Environment<'_, At, W>,
     ) -> (FlightSnapshot, SVector<f64, 13>) {
-        let loads = self.loads_as_observed(observed, state, controls, env);
-        let attitude = StateAttitude::as_observed(observed);
-        (
-            self.snapshot_from_loads(time_s, state, controls, &loads, &attitude),
-            self.derivative_from_loads(state, &loads),
-        )
-    }
-}
-
-impl StateAttitude {
-    fn as_observed(observed: &FlightSnapshot) -> Self {
-        Self {
+        let r = state.attitude_body_to_ned.to_rotation_matrix().into_inner();
+        let loads = self.loads_in_air(state, controls, env, observed.air, r);
+        let attitude = StateAttitude {
             euler: observed.euler,
             flight_path_air_rad: observed.flight_path_air_rad,
             heading_air_rad: observed.heading_air_rad,
             energy: observed.energy,
-        }
+        };
+        (
+            self.snapshot_from_loads(time_s, state, controls, &loads, &attitude),
+            self.derivative_from_loads(state, &loads),
+        )
     }
 }
 
@@ -562,20 +558,6 @@ struct StateAttitude {
 }
 
 impl<A: AeroModel, P: Propulsion> Airframe<A, P> {
-    /// The loads at `state` under `controls`, with the air data of `observed` (a snapshot of the
-    /// same state, whose air data do not depend on the controls): equal to [`Airframe::loads`].
-    #[inline]
-    fn loads_as_observed<At: Atmosphere + ?Sized, W: WindField + ?Sized>(
-        &self,
-        observed: &FlightSnapshot,
-        state: &RigidBodyState,
-        controls: &SurfaceControls,
-        env: &Environment<'_, At, W>,
-    ) -> RigidBodyLoads {
-        let r = state.attitude_body_to_ned.to_rotation_matrix().into_inner();
-        self.loads_in_air(state, controls, env, observed.air, r)
-    }
-
     fn snapshot_from_loads(
         &self,
         time_s: f64,
