@@ -221,8 +221,9 @@ impl Isa1976 {
 /// `gradient_layer_pressure_matches_the_power_law` bounds the difference at 1e-14), and if
 /// anything more accurate: `ln_1p` of `(L/T_b)·dh` does not carry the rounding of the ratio
 /// `T_b/T` into the result, which `powf` multiplies by the exponent (5.3 in the troposphere). It
-/// is also cheaper: glibc's `exp` and `ln_1p` together cost about 70 % of its `pow`, and the 6-DoF
-/// derivative evaluates the atmosphere at every stage.
+/// is also cheaper: glibc's `exp` and `ln_1p` together cost about 70 % of its `pow` (20.5 against
+/// 28.7 ns a call in a loop of 2·10⁷ calls), and the 6-DoF derivative evaluates the atmosphere at
+/// every stage.
 #[inline]
 fn gradient_layer_pressure_ratio(layer: Layer, dh: f64) -> f64 {
     (-layer.pressure_exponent * (layer.lapse_over_base_temperature_per_m * dh).ln_1p()).exp()

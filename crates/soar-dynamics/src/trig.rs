@@ -1,9 +1,10 @@
 //! Trigonometry on the hot path, the same angles as the standard library's to rounding.
 //!
-//! glibc's `atan2` is the slowest call of a 6-DoF derivative evaluation and of a flight
-//! snapshot: it costs about 1.6 times its own `atan` plus a division (measured on the 6-DoF
-//! derivative of the criterion bench), because it guards every quadrant, signed zero and
-//! infinity in one correctly-rounded routine. [`atan2`] here takes the quotient's arctangent in
+//! glibc's `atan2` was the slowest call of a 6-DoF derivative evaluation and of a flight
+//! snapshot: 16 ns a call against 10 ns for its own `atan` plus a division (a loop of 2·10⁷
+//! calls on the 2-core AMD EPYC of issue 17), because it guards every quadrant, signed zero and
+//! infinity in one correctly-rounded routine. With it replaced, criterion's
+//! six_dof/derivative took 0.775× as long (with the other changes of that issue). [`atan2`] here takes the quotient's arctangent in
 //! the right half-plane and the left one, and falls back to the standard `atan2` only where
 //! `x` is zero or not finite.
 

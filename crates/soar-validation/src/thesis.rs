@@ -451,8 +451,8 @@ fn min_wind_rows(
              judged on the settled cycles (the run summary's `sustained`) it is not sustained: \
              {}. That verdict is marginal: it rests on the 2 % margin after 330 s of closed-loop \
              flight whose lowest point is {:.1} m, and changes of the arithmetic at the level of \
-             rounding move it (the cheaper 6-DoF derivative of issue 17 turned the last cycle's \
-             +0.1 % into −3.4 %)",
+             rounding move it (before the cheaper 6-DoF derivative of issue 17, the same run's \
+             last cycle ended 0.1 % above the middle one)",
             r27.summary.cycles.len(),
             r27.summary.sustained_reason,
             r27.summary.altitude_min_m
