@@ -4,8 +4,9 @@
 # PyPI as the build backend, which builds crates/soar-python), then pytest.
 #
 # The extension is built with cargo's dev profile (MATURIN_PEP517_ARGS), which reuses the
-# dependencies `cargo test` compiled (opt-level 3 for dependencies, Cargo.toml); speed is
-# measured separately, in release: `python examples/python/bench_env.py`.
+# dependencies `cargo test` compiled (opt-level 3 for dependencies, Cargo.toml; the feature pins
+# of crates/soar-python keep its feature set the workspace's); speed is measured separately, in
+# release: `python examples/python/bench_env.py`.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 
@@ -13,8 +14,10 @@ target="${CARGO_TARGET_DIR:-$PWD/target}"
 venv="$target/py-ci"
 start_s=$SECONDS
 
-# The command line the round-trip tests compare against.
-cargo build --package soar --quiet
+# The command line the round-trip tests compare against. Built with the workspace's feature set,
+# as `cargo test --workspace` builds it, so that after the tests it only links (`--package soar`
+# would resolve a smaller set and recompile nalgebra and the crates above it).
+cargo build --workspace --bins --quiet
 
 rm -rf "$venv"
 python3 -m venv "$venv"

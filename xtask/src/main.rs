@@ -36,10 +36,14 @@ const CI_COMMANDS: &[&[&str]] = &[
         "warnings",
     ],
     &["cargo", "test", "--workspace"],
+    // The binaries of the steps below in the tests' feature set, so that they reuse the tests'
+    // artifacts (`cargo xtask` alone resolves xtask's smaller set and recompiles nalgebra up).
+    &["cargo", "build", "--workspace", "--bins"],
     // The shipped SLURM scripts on a single-node cluster it starts and stops (installs Debian's
     // slurm-wlm and munge when missing; root). Not a cargo test: those pass without services.
     &["bash", "deploy/slurm/ci-test.sh"],
-    &["cargo", "xtask", "validate", "--check"],
+    // This task's own binary, as built by the step above; `$target_dir` is cargo's target folder.
+    &["$target_dir/debug/xtask", "validate", "--check"],
     // The Python package in a fresh virtual environment and its pytest suite (python/ci.sh).
     &["bash", "python/ci.sh"],
 ];
@@ -93,9 +97,15 @@ fn run_task() -> Result<()> {
 
 fn run_ci() -> Result<()> {
     let root = workspace_root();
+    let target_dir = std::env::var_os("CARGO_TARGET_DIR")
+        .map_or_else(|| root.join("target"), std::path::PathBuf::from);
     for command in CI_COMMANDS {
         println!("+ {}", command.join(" "));
-        let status = Command::new(command[0])
+        let program = match command[0].strip_prefix("$target_dir/") {
+            Some(relative) => target_dir.join(relative),
+            None => std::path::PathBuf::from(command[0]),
+        };
+        let status = Command::new(program)
             .args(&command[1..])
             .current_dir(&root)
             .status()
@@ -125,8 +135,12 @@ mod tests {
         let script_commands: Vec<String> = script
             .lines()
             .map(str::trim)
-            .filter(|line| line.starts_with("cargo ") || line.starts_with("bash "))
-            .map(str::to_owned)
+            .filter(|line| {
+                ["cargo ", "bash ", "\"$target_dir/"]
+                    .iter()
+                    .any(|start| line.starts_with(start))
+            })
+            .map(|line| line.replace('"', ""))
             .collect();
         let expected: Vec<String> = CI_COMMANDS.iter().map(|c| c.join(" ")).collect();
         assert_eq!(script_commands, expected);
