@@ -14,10 +14,13 @@ target="${CARGO_TARGET_DIR:-$PWD/target}"
 venv="$target/py-ci"
 start_s=$SECONDS
 
-# The command line the round-trip tests compare against. Built with the workspace's feature set,
-# as `cargo test --workspace` builds it, so that after the tests it only links (`--package soar`
-# would resolve a smaller set and recompile nalgebra and the crates above it).
-cargo build --workspace --bins --quiet
+# The command line the round-trip tests compare against: the binary `cargo test --workspace` built
+# (SOAR_BIN=path to choose another), as deploy/slurm/ci-test.sh uses it; built here only when
+# missing.
+soar_bin=${SOAR_BIN:-$target/debug/soar}
+if [[ ! -x $soar_bin ]]; then
+  cargo build --package soar --quiet
+fi
 
 rm -rf "$venv"
 python3 -m venv "$venv"
@@ -25,5 +28,5 @@ MATURIN_PEP517_ARGS="--profile dev" \
   "$venv/bin/pip" install --quiet --disable-pip-version-check ./python pytest gymnasium numpy
 echo "python/ci.sh: venv and pip install ./python took $((SECONDS - start_s)) s"
 
-SOAR_BIN="$target/debug/soar" "$venv/bin/python" -m pytest python/tests -q
+SOAR_BIN="$soar_bin" "$venv/bin/python" -m pytest python/tests -q
 echo "python/ci.sh: done in $((SECONDS - start_s)) s"

@@ -36,13 +36,12 @@ const CI_COMMANDS: &[&[&str]] = &[
         "warnings",
     ],
     &["cargo", "test", "--workspace"],
-    // The binaries of the steps below in the tests' feature set, so that they reuse the tests'
-    // artifacts (`cargo xtask` alone resolves xtask's smaller set and recompiles nalgebra up).
-    &["cargo", "build", "--workspace", "--bins"],
     // The shipped SLURM scripts on a single-node cluster it starts and stops (installs Debian's
     // slurm-wlm and munge when missing; root). Not a cargo test: those pass without services.
     &["bash", "deploy/slurm/ci-test.sh"],
-    // This task's own binary, as built by the step above; `$target_dir` is cargo's target folder.
+    // This task's own binary as `cargo test` built it (for tests/cli.rs), in the tests' feature
+    // set: `cargo xtask` would compile xtask's dependencies again in their own. `$target_dir` is
+    // cargo's target folder.
     &["$target_dir/debug/xtask", "validate", "--check"],
     // The Python package in a fresh virtual environment and its pytest suite (python/ci.sh).
     &["bash", "python/ci.sh"],
