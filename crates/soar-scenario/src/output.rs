@@ -2,6 +2,14 @@
 //!
 //! Every output file is written to a temporary file in the same directory and then renamed over
 //! the target, so an interrupted run never leaves a truncated file that looks complete.
+//!
+//! **Atomic, not synced**, as the sweep's case files are (soar-research `sweep`): a process that
+//! is killed or fails leaves the previous file or none, never a part of one, but the file is not
+//! `fsync`ed. Every output can be computed again by running the scenario again, and only a crash
+//! of the operating system before the kernel writes the file back (seconds) can lose one. ext4,
+//! with its default `auto_da_alloc`, writes a file renamed over an old one back before the rename
+//! commits. The two `fsync` calls of a `soar run` (summary.json, trajectory.csv) cost 1–4 ms each
+//! on this project's machine, up to a tenth of the thesis scenario's whole run.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -17,7 +25,8 @@ pub struct OutputError {
     pub source: std::io::Error,
 }
 
-/// Writes `contents` to `path` atomically: a temporary sibling file, flushed to disk, then renamed.
+/// Writes `contents` to `path` atomically: a temporary sibling file, then renamed over `path`
+/// (not `fsync`ed: see the module docs).
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<(), OutputError> {
     write_atomic_with(path, |file| file.write_all(contents))
 }
@@ -185,10 +194,9 @@ pub fn write_atomic_with(
         let mut file =
             std::io::BufWriter::with_capacity(1 << 16, std::fs::File::create(&temporary)?);
         write(&mut file)?;
-        let file = file
-            .into_inner()
+        // Flushes the buffer, reporting a failed write; the file is closed before the rename.
+        file.into_inner()
             .map_err(std::io::IntoInnerError::into_error)?;
-        file.sync_all()?;
         std::fs::rename(&temporary, path)
     })();
     if result.is_err() {
