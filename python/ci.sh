@@ -14,13 +14,15 @@ target="${CARGO_TARGET_DIR:-$PWD/target}"
 venv="$target/py-ci"
 start_s=$SECONDS
 
-# The command line the round-trip tests compare against: the binary `cargo test --workspace` built
-# (SOAR_BIN=path to choose another), as deploy/slurm/ci-test.sh uses it; built here only when
-# missing.
-soar_bin=${SOAR_BIN:-$target/debug/soar}
-if [[ ! -x $soar_bin ]]; then
-  cargo build --package soar --quiet
+# The command line the round-trip tests compare against (SOAR_BIN=path to choose another): the
+# binary `cargo test --workspace` builds for the CLI's integration tests. After .ci/run's tests
+# this is a freshness check that compiles nothing; run alone, it builds what those tests need,
+# which they then reuse. (`cargo build --package soar` would resolve a smaller feature set and
+# compile nalgebra and every crate above it a second time.)
+if [[ -z ${SOAR_BIN:-} ]]; then
+  cargo test --workspace --no-run --quiet
 fi
+soar_bin=${SOAR_BIN:-$target/debug/soar}
 
 rm -rf "$venv"
 python3 -m venv "$venv"
