@@ -25,7 +25,7 @@ use anyhow::{Context, Result, bail};
 /// Runs of each program; the medians are reported. More than the five the speed target names: on
 /// this project's 2-core VM, whose speed moves by a third within seconds, the whole-process ratio
 /// of five-run medians ranged from 11.4 to 21.4× over six invocations of the same binaries.
-const RUNS: usize = 11;
+pub(crate) const RUNS: usize = 11;
 
 /// The soar scenario.
 const SCENARIO: &str = "scenarios/thesis-albatross-uav-log-shear.ron";

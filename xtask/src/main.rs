@@ -63,7 +63,7 @@ tasks:
                               the named baseline
   bench --jsbsim              time `soar run` of the thesis scenario beside JSBSim's c172x under
                               its autopilot (pip-installed into target/jsbsim-venv), median of
-                              5 each, whole process and loop only; writes
+                              11 each, whole process and loop only; writes
                               target/jsbsim-bench/results.json for the report's section 7";
 
 fn main() -> std::process::ExitCode {
@@ -126,6 +126,14 @@ fn workspace_root() -> std::path::PathBuf {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The help states the JSBSim bench's run count as the bench uses it.
+    #[test]
+    fn help_states_the_jsbsim_run_count() {
+        let flat = HELP.split_whitespace().collect::<Vec<_>>().join(" ");
+        let stated = format!("median of {} each", jsbsim::RUNS);
+        assert!(flat.contains(&stated), "help lacks `{stated}`: {flat}");
+    }
 
     /// `.ci/run` and `cargo xtask ci` must not drift apart.
     #[test]

@@ -8,8 +8,9 @@
 //! `fsync`ed. Every output can be computed again by running the scenario again, and only a crash
 //! of the operating system before the kernel writes the file back (seconds) can lose one. ext4,
 //! with its default `auto_da_alloc`, writes a file renamed over an old one back before the rename
-//! commits. The two `fsync` calls of a `soar run` (summary.json, trajectory.csv) cost 1–4 ms each
-//! on this project's machine, up to a tenth of the thesis scenario's whole run.
+//! commits. The two `fsync` calls of a `soar run` (summary.json, trajectory.csv) took 1–4 ms each
+//! on this project's machine (strace) and together 5.4 % of the thesis scenario's wall time
+//! (median of 80 alternating pairs of whole-process runs, with and without them).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
