@@ -26,7 +26,15 @@ pub(crate) struct BenchArgs {
     filter: Option<String>,
     /// Instead of the criterion benches: soar beside JSBSim (`--jsbsim`, [`crate::jsbsim`]).
     pub(crate) jsbsim: bool,
+    /// Alternate with this revision's benches (`--against REV`, [`crate::against`]).
+    against: Option<String>,
+    /// Rounds of `--against` (default [`DEFAULT_ROUNDS`]).
+    rounds: Option<usize>,
 }
+
+/// Rounds of `--against`: each round measures every benchmark once in both trees. Seven gives a
+/// median that one or two rounds in a slow phase of the machine do not move.
+pub(crate) const DEFAULT_ROUNDS: usize = 7;
 
 impl BenchArgs {
     pub(crate) fn parse(args: &[String]) -> Result<Self> {
@@ -38,6 +46,8 @@ impl BenchArgs {
             packages: Vec::new(),
             filter: None,
             jsbsim: false,
+            against: None,
+            rounds: None,
         };
         let mut it = args.iter();
         while let Some(arg) = it.next() {
@@ -53,9 +63,12 @@ impl BenchArgs {
                 "--baseline" => parsed.baseline = Some(value("a baseline name")?),
                 "-p" | "--package" => parsed.packages.push(value("a package name")?),
                 "--jsbsim" => parsed.jsbsim = true,
+                "--against" => parsed.against = Some(value("a revision")?),
+                "--rounds" => parsed.rounds = Some(rounds(&value("a number of rounds")?)?),
                 other if other.starts_with('-') => bail!(
                     "bench: unknown option `{other}`; expected --warm-up S, --measurement S, \
-                     --save-baseline NAME, --baseline NAME, -p PACKAGE, --jsbsim or a name filter"
+                     --save-baseline NAME, --baseline NAME, --against REV, --rounds N, \
+                     -p PACKAGE, --jsbsim or a name filter"
                 ),
                 other => parsed.filter = Some(other.to_owned()),
             }
@@ -66,7 +79,37 @@ impl BenchArgs {
         if parsed.save_baseline.is_some() && parsed.baseline.is_some() {
             bail!("bench: give --save-baseline or --baseline, not both");
         }
+        if parsed.against.is_some() && (parsed.save_baseline.is_some() || parsed.baseline.is_some())
+        {
+            bail!(
+                "bench: --against compares with another revision's binaries, not with a saved \
+                 baseline: give --against or --save-baseline/--baseline"
+            );
+        }
+        if parsed.rounds.is_some() && parsed.against.is_none() {
+            bail!("bench: --rounds counts the rounds of --against REV");
+        }
         Ok(parsed)
+    }
+
+    /// Warm-up and measurement time, s.
+    pub(crate) fn times_s(&self) -> (f64, f64) {
+        (self.warm_up_s, self.measurement_s)
+    }
+
+    /// The packages given with `-p` (empty: the whole workspace).
+    pub(crate) fn packages(&self) -> &[String] {
+        &self.packages
+    }
+
+    /// Criterion's name filter.
+    pub(crate) fn filter(&self) -> Option<&str> {
+        self.filter.as_deref()
+    }
+
+    /// Rounds of `--against`.
+    pub(crate) fn rounds(&self) -> usize {
+        self.rounds.unwrap_or(DEFAULT_ROUNDS)
     }
 
     /// The `cargo bench` command line (after `cargo`).
@@ -100,6 +143,13 @@ impl BenchArgs {
     }
 }
 
+fn rounds(text: &str) -> Result<usize> {
+    match text.parse::<usize>() {
+        Ok(n) if n >= 1 => Ok(n),
+        _ => bail!("bench: --rounds expects a whole number ≥ 1, got `{text}`"),
+    }
+}
+
 fn seconds(option: &str, text: &str) -> Result<f64> {
     match text.parse::<f64>() {
         Ok(s) if s.is_finite() && s > 0.0 => Ok(s),
@@ -110,6 +160,9 @@ fn seconds(option: &str, text: &str) -> Result<f64> {
 pub(crate) fn run(root: &Path, args: &BenchArgs) -> Result<()> {
     if args.jsbsim {
         return crate::jsbsim::run(root);
+    }
+    if let Some(rev) = &args.against {
+        return crate::against::run(root, args, rev);
     }
     let started = SystemTime::now();
     let cargo_args = args.cargo_args();
@@ -136,9 +189,9 @@ pub(crate) fn run(root: &Path, args: &BenchArgs) -> Result<()> {
 
 /// One benchmark's result.
 #[derive(Debug, Clone, PartialEq)]
-struct BenchRow {
+pub(crate) struct BenchRow {
     name: String,
-    median_ns: f64,
+    pub(crate) median_ns: f64,
     /// Relative change of the median against the baseline (0.05 = 5 % slower).
     change: Option<f64>,
 }
@@ -155,7 +208,7 @@ fn fresh(path: &Path, since: SystemTime) -> bool {
 
 /// Every benchmark criterion wrote since `since`: `<id>/new/estimates.json` (and the
 /// `<id>/change/estimates.json` it compared with, when it did).
-fn read_results(dir: &Path, since: SystemTime) -> Vec<BenchRow> {
+pub(crate) fn read_results(dir: &Path, since: SystemTime) -> Vec<BenchRow> {
     let mut new_dirs = Vec::new();
     collect_new_dirs(dir, &mut new_dirs);
     let mut rows: Vec<BenchRow> = new_dirs
@@ -205,7 +258,7 @@ fn collect_new_dirs(dir: &Path, out: &mut Vec<PathBuf>) {
     }
 }
 
-fn format_ns(ns: f64) -> String {
+pub(crate) fn format_ns(ns: f64) -> String {
     if ns < 1e3 {
         format!("{ns:.1} ns")
     } else if ns < 1e6 {
@@ -285,6 +338,32 @@ mod tests {
         assert!(parse(&["--bogus"]).is_err());
         assert!(parse(&["--jsbsim"]).unwrap().jsbsim);
         assert!(parse(&["--jsbsim", "rk4"]).is_err());
+    }
+
+    #[test]
+    fn against_takes_a_revision_and_rounds() {
+        let a = parse(&[
+            "--against",
+            "HEAD~3",
+            "--rounds",
+            "9",
+            "-p",
+            "soar-dynamics",
+            "rk4",
+        ])
+        .unwrap();
+        assert_eq!(a.against.as_deref(), Some("HEAD~3"));
+        assert_eq!(a.rounds(), 9);
+        assert_eq!(a.packages(), ["soar-dynamics".to_owned()]);
+        assert_eq!(a.filter(), Some("rk4"));
+        assert_eq!(
+            parse(&["--against", "main"]).unwrap().rounds(),
+            DEFAULT_ROUNDS
+        );
+        assert!(parse(&["--against"]).is_err());
+        assert!(parse(&["--against", "main", "--rounds", "0"]).is_err());
+        assert!(parse(&["--rounds", "3"]).is_err());
+        assert!(parse(&["--against", "main", "--baseline", "b"]).is_err());
     }
 
     #[test]

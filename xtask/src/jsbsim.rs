@@ -228,7 +228,7 @@ fn time_soar(soar: &Path, root: &Path, out: &Path) -> Result<Timing> {
 }
 
 /// The machine line of the results: CPU model, cores and the load average before the runs.
-fn machine() -> String {
+pub(crate) fn machine() -> String {
     let (model, cores) = soar_validation::performance::cpu_and_cores();
     let load = soar_validation::performance::load_average().unwrap_or_else(|| "unknown".to_owned());
     format!(

@@ -10,8 +10,10 @@
 //!   docs/ARCHITECTURE.md and the code to rooms of a readable size.
 //! - `cargo xtask bench` runs the criterion benches with short warm-up and measurement times and
 //!   prints name, median and change against the baseline; `cargo xtask bench --jsbsim` times
-//!   `soar run` beside JSBSim's c172x instead (`jsbsim.rs`).
+//!   `soar run` beside JSBSim's c172x instead (`jsbsim.rs`); `cargo xtask bench --against REV`
+//!   alternates the benches with those of another revision, bench by bench (`against.rs`).
 
+mod against;
 mod bench;
 mod jsbsim;
 mod plot;
@@ -61,6 +63,11 @@ tasks:
                               run the criterion benches (default 1 s warm-up, 2 s measurement)
                               and print name, median and change against the previous run or
                               the named baseline
+  bench --against REV [--rounds N] [--warm-up S] [--measurement S] [-p PACKAGE]... [FILTER]
+                              the same benches of the working tree and of revision REV
+                              (exported and built under target/bench-against), alternating
+                              bench by bench for N rounds (default 7); prints each side's
+                              median and the median of the rounds' time ratios
   bench --jsbsim              time `soar run` of the thesis scenario beside JSBSim's c172x under
                               its autopilot (pip-installed into target/jsbsim-venv), median of
                               11 each, whole process and loop only; writes

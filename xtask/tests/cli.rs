@@ -21,6 +21,7 @@ fn help_lists_every_task() {
         "validate",
         "validate --check",
         "bench",
+        "bench --against",
         "bench --jsbsim",
     ] {
         assert!(

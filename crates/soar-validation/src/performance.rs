@@ -7,6 +7,9 @@
 //!   loop, from its summary);
 //! - soar beside JSBSim, same machine, same run: the real-time factors `cargo xtask bench
 //!   --jsbsim` wrote to `target/jsbsim-bench/results.json`, with that run's machine line;
+//! - criterion benches beside the same benches of an earlier revision, alternating: the time
+//!   ratios `cargo xtask bench --against REV` wrote to `target/bench-against/results.json` (a
+//!   speed-up that the machine's drift between two separate runs cannot fake);
 //! - how the cost grows with the simulated duration (the thesis' log-shear run at three
 //!   durations) and with parallel sweep cases (`soar_research::sweep` with 1 and 2 jobs, beside two
 //!   independent one-job sweeps of half the cases each: the machine's own ceiling).
@@ -153,6 +156,7 @@ fn scenario_files(root: &Path) -> Vec<String> {
 /// A scenario that does not load or run, or a sweep output that cannot be written.
 pub fn section(root: &Path, scratch_dir: &Path) -> Result<Section, ValidationError> {
     let mut rows = criterion_rows(root);
+    rows.extend(against_rows(root));
     rows.extend(jsbsim_rows(root));
     rows.extend(python_env_rows(root));
     rows.extend(scenario_rows(root)?);
@@ -210,8 +214,84 @@ fn criterion_rows(root: &Path) -> Vec<Row> {
     rows
 }
 
-/// soar beside JSBSim from the last `cargo xtask bench --jsbsim` (`target/jsbsim-bench/
-/// results.json`), or a row saying it was not run.
+/// Hours since a results file's `measured_unix_s`.
+fn age_h(results: &serde_json::Value) -> f64 {
+    results["measured_unix_s"].as_f64().map_or(0.0, |measured| {
+        let now = SystemTime::now()
+            .duration_since(SystemTime::UNIX_EPOCH)
+            .map_or(0.0, |d| d.as_secs_f64());
+        (now - measured) / 3600.0
+    })
+}
+
+/// The criterion benches beside another revision's, from the last `cargo xtask bench --against
+/// REV` (`target/bench-against/results.json`): one row per benchmark, its time here over its
+/// time there (the median of the alternating rounds' ratios), or a row saying it was not run.
+fn against_rows(root: &Path) -> Vec<Row> {
+    let key = "performance.against";
+    let path = root.join("target/bench-against/results.json");
+    let results: Option<serde_json::Value> = std::fs::read_to_string(&path)
+        .ok()
+        .and_then(|text| serde_json::from_str(&text).ok());
+    let benchmarks = results
+        .as_ref()
+        .and_then(|r| r["benchmarks"].as_array())
+        .filter(|b| !b.is_empty());
+    let (Some(r), Some(benchmarks)) = (&results, benchmarks) else {
+        return vec![Row::not_run(
+            key,
+            "criterion time against an earlier revision",
+            "—",
+            "no target/bench-against/results.json: run `cargo xtask bench --against REV`",
+        )];
+    };
+    let commit = r
+        .pointer("/against/commit")
+        .and_then(serde_json::Value::as_str)
+        .unwrap_or("?");
+    let short = &commit[..commit.len().min(7)];
+    let rounds = r["rounds"].as_f64().unwrap_or(0.0);
+    let machine = r["machine"].as_str().unwrap_or("unknown machine");
+    let age = age_h(r);
+    benchmarks
+        .iter()
+        .filter_map(|b| {
+            let name = b["name"].as_str()?;
+            let ratio = b["ratio_median"].as_f64()?;
+            let ns = |field: &str| {
+                b[field]
+                    .as_f64()
+                    .map_or("?".to_owned(), |v| format!("{v:.1} ns"))
+            };
+            let range = match (b.pointer("/ratio_range/0"), b.pointer("/ratio_range/1")) {
+                (Some(lo), Some(hi)) => format!(
+                    "{:.3}–{:.3}",
+                    lo.as_f64().unwrap_or(f64::NAN),
+                    hi.as_f64().unwrap_or(f64::NAN)
+                ),
+                _ => "?".to_owned(),
+            };
+            Some(
+                Row::measured(
+                    format!("{key}.{name}"),
+                    format!("criterion time here / at {short}: {name}"),
+                    "×",
+                    ratio,
+                    Digits::Fixed(3),
+                    format!(
+                        "median of {rounds:.0} alternating rounds' ratios (range {range}); \
+                         medians {} here, {} at {commit}; {machine}; measured {age:.1} h before \
+                         this report",
+                        ns("current_median_ns"),
+                        ns("other_median_ns"),
+                    ),
+                )
+                .machine_dependent(),
+            )
+        })
+        .collect()
+}
+
 /// The Gymnasium environments' speed from Python (issue 18), as `bench_env.py --json` wrote it.
 fn python_env_rows(root: &Path) -> Vec<Row> {
     let command = "python examples/python/bench_env.py --json target/python-bench/results.json";
@@ -268,6 +348,8 @@ fn python_env_rows(root: &Path) -> Vec<Row> {
     ]
 }
 
+/// soar beside JSBSim from the last `cargo xtask bench --jsbsim` (`target/jsbsim-bench/
+/// results.json`), or a row saying it was not run.
 fn jsbsim_rows(root: &Path) -> Vec<Row> {
     let key = "performance.jsbsim";
     let quantity = "soar / JSBSim real-time factor, same machine, same run";
@@ -293,12 +375,7 @@ fn jsbsim_rows(root: &Path) -> Vec<Row> {
             "target/jsbsim-bench/results.json has no ratio: rerun `cargo xtask bench --jsbsim`",
         )];
     };
-    let age_h = number("/measured_unix_s").map_or(0.0, |measured| {
-        let now = SystemTime::now()
-            .duration_since(SystemTime::UNIX_EPOCH)
-            .map_or(0.0, |d| d.as_secs_f64());
-        (now - measured) / 3600.0
-    });
+    let age_h = age_h(&r);
     let factor = |pointer: &str| number(pointer).map_or("?".to_owned(), |f| format!("{f:.0}×"));
     let machine = r["machine"].as_str().unwrap_or("unknown machine");
     let version = r
@@ -645,6 +722,45 @@ fn sweep_rows(root: &Path, scratch_dir: &Path) -> Result<(Vec<Row>, Figure), Val
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// One row per benchmark of what `cargo xtask bench --against` writes, and "not run"
+    /// without it.
+    #[test]
+    fn against_rows_read_the_comparison() {
+        let root = std::env::temp_dir().join(format!("soar-against-rows-{}", std::process::id()));
+        let missing = against_rows(&root);
+        assert_eq!((missing.len(), missing[0].soar_value), (1, None));
+        let dir = root.join("target/bench-against");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("results.json"),
+            r#"{"machine": "test CPU", "measured_unix_s": 0, "rounds": 7,
+                "against": {"revision": "e04f1f3", "commit": "e04f1f373269462e"},
+                "benchmarks": [{"name": "six_dof/rk4_step", "current_ns": [600.0],
+                                "other_ns": [800.0], "current_median_ns": 600.0,
+                                "other_median_ns": 800.0, "ratio_median": 0.75,
+                                "ratio_range": [0.7, 0.8]}]}"#,
+        )
+        .unwrap();
+        let rows = against_rows(&root);
+        std::fs::remove_dir_all(&root).unwrap();
+        assert_eq!(rows.len(), 1);
+        assert_eq!(rows[0].key, "performance.against.six_dof/rk4_step");
+        assert_eq!(rows[0].soar_value, Some(0.75));
+        assert!(
+            rows[0].quantity.contains("at e04f1f3"),
+            "{}",
+            rows[0].quantity
+        );
+        for part in [
+            "7 alternating rounds",
+            "range 0.700–0.800",
+            "600.0 ns here",
+            "test CPU",
+        ] {
+            assert!(rows[0].note.contains(part), "{part}: {}", rows[0].note);
+        }
+    }
 
     /// The rows read what `cargo xtask bench --jsbsim` writes, and say "not run" without it.
     #[test]
