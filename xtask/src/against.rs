@@ -23,7 +23,7 @@ use std::time::SystemTime;
 
 use anyhow::{Context, Result, bail};
 
-use crate::bench::{BenchArgs, format_ns, read_results};
+use crate::bench::{BenchArgs, format_ns, median, read_results, target_dir};
 
 /// One criterion bench executable: its package and bench target, and where cargo built it.
 #[derive(Debug, Clone, PartialEq)]
@@ -54,19 +54,6 @@ pub(crate) struct Summary {
     pub(crate) ratio_max: f64,
 }
 
-pub(crate) fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n == 0 {
-        return f64::NAN;
-    }
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
-}
-
 impl Comparison {
     /// Ratios are taken round by round, never between medians: a round's two runs are seconds
     /// apart, two medians are not.
@@ -85,10 +72,6 @@ impl Comparison {
             ratio_max: ratios.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         }
     }
-}
-
-fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
 }
 
 /// The full commit hash `rev` names.
@@ -428,13 +411,6 @@ mod tests {
         assert_eq!((s.current_median_ns, s.other_median_ns), (75.0, 150.0));
         let t = table(&[c], "e04f1f373269", 4, "test machine");
         assert!(t.contains("0.500") && t.contains("at e04f1f3"), "{t}");
-    }
-
-    #[test]
-    fn the_median_of_an_even_count_is_the_mean_of_the_middle_two() {
-        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
-        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 2.5);
-        assert!(median(Vec::new()).is_nan());
     }
 
     #[test]

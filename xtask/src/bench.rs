@@ -143,6 +143,25 @@ impl BenchArgs {
     }
 }
 
+/// The median; NaN of nothing.
+pub(crate) fn median(mut values: Vec<f64>) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
+/// Cargo's target folder: `CARGO_TARGET_DIR`, or `target` under the workspace root.
+pub(crate) fn target_dir(root: &Path) -> PathBuf {
+    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
+}
+
 fn rounds(text: &str) -> Result<usize> {
     match text.parse::<usize>() {
         Ok(n) if n >= 1 => Ok(n),
@@ -338,6 +357,13 @@ mod tests {
         assert!(parse(&["--bogus"]).is_err());
         assert!(parse(&["--jsbsim"]).unwrap().jsbsim);
         assert!(parse(&["--jsbsim", "rk4"]).is_err());
+    }
+
+    #[test]
+    fn the_median_of_an_even_count_is_the_mean_of_the_middle_two() {
+        assert_eq!(median(vec![3.0, 1.0, 2.0]), 2.0);
+        assert_eq!(median(vec![4.0, 1.0, 3.0, 2.0]), 2.5);
+        assert!(median(Vec::new()).is_nan());
     }
 
     #[test]

@@ -22,6 +22,8 @@ use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
 use anyhow::{Context, Result, bail};
 
+use crate::bench::{median, target_dir};
+
 /// Runs of each program; the medians are reported. More than the five the speed target names: on
 /// this project's 2-core VM, whose speed moves by a third within seconds, the whole-process ratio
 /// of five-run medians ranged from 11.4 to 21.4× over six invocations of the same binaries.
@@ -84,16 +86,6 @@ struct Factors {
     loop_only: f64,
 }
 
-fn median(mut values: Vec<f64>) -> f64 {
-    values.sort_by(f64::total_cmp);
-    let n = values.len();
-    if n % 2 == 1 {
-        values[n / 2]
-    } else {
-        0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
-}
-
 fn factors(timings: &[Timing]) -> Factors {
     Factors {
         process: median(
@@ -123,10 +115,6 @@ fn pair_ratio_ranges(soar: &[Timing], jsbsim: &[Timing]) -> ([f64; 2], [f64; 2])
         range(&|s, j| factor(s, s.process_s) / factor(j, j.process_s)),
         range(&|s, j| factor(s, s.loop_s) / factor(j, j.loop_s)),
     )
-}
-
-fn target_dir(root: &Path) -> PathBuf {
-    std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
 }
 
 /// The virtual environment's Python, created and given `jsbsim` on first use.
