@@ -142,6 +142,14 @@ mod tests {
         assert!(flat.contains(&stated), "help lacks `{stated}`: {flat}");
     }
 
+    /// The help states the default rounds of `--against` as the bench uses them.
+    #[test]
+    fn help_states_the_default_rounds() {
+        let flat = HELP.split_whitespace().collect::<Vec<_>>().join(" ");
+        let stated = format!("for N rounds (default {})", bench::DEFAULT_ROUNDS);
+        assert!(flat.contains(&stated), "help lacks `{stated}`: {flat}");
+    }
+
     /// `.ci/run` and `cargo xtask ci` must not drift apart.
     #[test]
     fn ci_script_runs_the_same_commands() {

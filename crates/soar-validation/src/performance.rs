@@ -249,7 +249,9 @@ fn against_rows(root: &Path) -> Vec<Row> {
         .pointer("/against/commit")
         .and_then(serde_json::Value::as_str)
         .unwrap_or("?");
-    let short = &commit[..commit.len().min(7)];
+    // By characters, not bytes: the file is read as it is found, and a hand-edited commit field
+    // must not split a character.
+    let short: String = commit.chars().take(7).collect();
     let rounds = r["rounds"].as_f64().unwrap_or(0.0);
     let machine = r["machine"].as_str().unwrap_or("unknown machine");
     let age = age_h(r);
@@ -760,6 +762,29 @@ mod tests {
         ] {
             assert!(rows[0].note.contains(part), "{part}: {}", rows[0].note);
         }
+    }
+
+    /// A hand-edited commit field with multi-byte characters is cut by characters, not bytes
+    /// (a byte slice would panic inside a character).
+    #[test]
+    fn against_rows_cut_the_commit_by_characters() {
+        let root = std::env::temp_dir().join(format!("soar-against-utf8-{}", std::process::id()));
+        let dir = root.join("target/bench-against");
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("results.json"),
+            r#"{"rounds": 1, "against": {"commit": "ééééééééé"},
+                "benchmarks": [{"name": "b", "ratio_median": 1.0}]}"#,
+        )
+        .unwrap();
+        let rows = against_rows(&root);
+        std::fs::remove_dir_all(&root).unwrap();
+        assert_eq!(rows.len(), 1);
+        assert!(
+            rows[0].quantity.contains("at ééééééé: b"),
+            "{}",
+            rows[0].quantity
+        );
     }
 
     /// The rows read what `cargo xtask bench --jsbsim` writes, and say "not run" without it.
