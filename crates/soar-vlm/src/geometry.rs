@@ -218,9 +218,177 @@ fn finite(field: String, v: f64) -> Result<(), VlmError> {
     }
 }
 
-/// Most panels accepted (assumed, because the dense influence matrix of 8000 panels already
-/// takes 0.5 GB and minutes to factorise; AVL's default build allows 5000 vortices).
-pub const MAX_PANELS: usize = 8000;
+/// Most panels accepted: the dense influence matrix is factorised by an LU decomposition whose
+/// time grows as the cube of the panel count. Measured on the shared 2-core development machine
+/// (`cargo run --release -p soar-vlm --example lu_timing`, a mirrored wing, load average 3, the
+/// whole of `Lattice::new`): 512 panels 0.06 s, 1024 0.32 s, 2048 3.1 s, 3008 9.5 s, 4000 24 s
+/// (so 8000, the former limit, about 200 s and 3.5 GB). 3000 keeps one factorisation near
+/// 10 s, well under a minute even with `--spans` building a lattice twice per span.
+pub const MAX_PANELS: usize = 3000;
+
+/// From this many panels on, [`Configuration::panel_warning`] warns that the factorisation
+/// takes seconds (about 3 s at 2000 panels on the machine of [`MAX_PANELS`]).
+pub const WARN_PANELS: usize = 2000;
+
+/// Below this a distance in the y–z plane counts as zero, m (assumed: far below any
+/// geometry's size, far above rounding of metre-sized coordinates).
+const ZERO_M: f64 = 1e-9;
+
+/// The (y, z) of a section's leading edge.
+fn yz(s: &Section) -> [f64; 2] {
+    [s.leading_edge_m[1], s.leading_edge_m[2]]
+}
+
+impl Surface {
+    /// The surface as the lattice builds it (the orientation rule of docs/vlm.md), and what
+    /// was changed to get there (empty when nothing).
+    ///
+    /// 1. A mirrored surface drawn on the left (every section at y <= 0) is replaced by its
+    ///    mirror image, the right half (y → −y), with the gains of its symmetric controls
+    ///    negated, so that each control moves the same panels the same way.
+    /// 2. Sections run left to right (y increasing from the first section to the last) on a
+    ///    surface more horizontal than vertical (|Δy| >= |Δz|), bottom to top (z increasing)
+    ///    on one more vertical. A surface listed the other way is taken in reverse order; each
+    ///    control stays on its interval (it moves to the section that now begins it) and its
+    ///    gain is negated, as its hinge line now runs the other way.
+    ///
+    /// The upper side of every panel (where positive twist and camber turn the leading edge,
+    /// and where the lift of a positive angle of attack points) is then the spanwise direction
+    /// turned by +90° from y towards z: up on a horizontal surface, −y (left) on a fin.
+    /// Call it on a surface that passed [`Configuration::validate`].
+    pub fn oriented(&self) -> (Surface, Vec<&'static str>) {
+        let mut out = self.clone();
+        let mut changes = Vec::new();
+        if self.mirror && self.lies_left() {
+            for sec in &mut out.sections {
+                sec.leading_edge_m[1] = -sec.leading_edge_m[1];
+                if let Some(c) = sec.control.as_mut().filter(|c| c.symmetric) {
+                    c.gain = -c.gain;
+                }
+            }
+            changes.push(
+                "drawn on the left of its mirror plane: taken as its mirror image, the right half (symmetric controls' gains negated: each control moves as written)",
+            );
+        }
+        let (first, last) = (
+            yz(&out.sections[0]),
+            yz(&out.sections[out.sections.len() - 1]),
+        );
+        let (dy, dz) = (last[0] - first[0], last[1] - first[1]);
+        let reversed = if dy.abs() >= dz.abs() {
+            dy < 0.0
+        } else {
+            dz < 0.0
+        };
+        if reversed {
+            let n = out.sections.len();
+            let controls: Vec<Option<ControlSurface>> =
+                out.sections.iter().map(|s| s.control.clone()).collect();
+            out.sections.reverse();
+            for (k, sec) in out.sections.iter_mut().enumerate() {
+                sec.control = (k + 1 < n)
+                    .then(|| controls[n - 2 - k].clone())
+                    .flatten()
+                    .map(|mut c| {
+                        c.gain = -c.gain;
+                        c
+                    });
+            }
+            changes.push(if dy.abs() >= dz.abs() {
+                "sections listed right to left (y decreasing, a wing tip first): taken in reverse order (controls kept on their intervals, gains negated with their hinge lines)"
+            } else {
+                "sections listed top to bottom (z decreasing): taken in reverse order (controls kept on their intervals, gains negated with their hinge lines)"
+            });
+        }
+        (out, changes)
+    }
+
+    /// Every section at y <= 0 and one at y < 0.
+    fn lies_left(&self) -> bool {
+        self.sections.iter().all(|s| s.leading_edge_m[1] <= ZERO_M)
+            && self.sections.iter().any(|s| s.leading_edge_m[1] < -ZERO_M)
+    }
+
+    /// Panels of the surface (both sides when mirrored), saturating.
+    fn panel_count(&self) -> usize {
+        let sides = if self.mirror { 2 } else { 1 };
+        self.spanwise_panels
+            .saturating_mul(self.chordwise_panels)
+            .saturating_mul(sides)
+    }
+
+    /// The span-order checks of [`Configuration::validate`]: stations monotone along the span,
+    /// a mirrored surface on one side of its mirror plane.
+    fn check_span_order(&self, at: &str) -> Result<(), VlmError> {
+        let name = &self.name;
+        let first = yz(&self.sections[0]);
+        let last = yz(&self.sections[self.sections.len() - 1]);
+        let d = [last[0] - first[0], last[1] - first[1]];
+        let length = d[0].hypot(d[1]);
+        // Stations along the span: each section's distance from the first along the line
+        // from the first to the last, in the y–z plane.
+        let station = |s: &Section| {
+            let p = yz(s);
+            ((p[0] - first[0]) * d[0] + (p[1] - first[1]) * d[1]) / length
+        };
+        if length < ZERO_M {
+            return Err(VlmError::field(
+                format!("{at}.sections"),
+                format!(
+                    "sections of surface '{name}' in span order, its last section away from its first in y or z"
+                ),
+                format!(
+                    "the first and last at (y, z) = ({}, {})",
+                    first[0], first[1]
+                ),
+            ));
+        }
+        for (j, w) in self.sections.windows(2).enumerate() {
+            let (a, b) = (station(&w[0]), station(&w[1]));
+            if b <= a + ZERO_M {
+                return Err(VlmError::field(
+                    format!("{at}.sections[{}].leading_edge_m", j + 1),
+                    format!(
+                        "sections of surface '{name}' in span order (stations along the span from its first section to its last increasing; is a section out of order?)"
+                    ),
+                    format!(
+                        "station {b:.6} m after {a:.6} m, (y, z) = ({}, {})",
+                        w[1].leading_edge_m[1], w[1].leading_edge_m[2]
+                    ),
+                ));
+            }
+        }
+        if self.mirror {
+            let ys = || self.sections.iter().map(|s| s.leading_edge_m[1]);
+            let (lo, hi) = (
+                ys().fold(f64::INFINITY, f64::min),
+                ys().fold(f64::NEG_INFINITY, f64::max),
+            );
+            if lo < -ZERO_M && hi > ZERO_M {
+                return Err(VlmError::field(
+                    format!("{at}.mirror"),
+                    format!(
+                        "a mirrored surface ('{name}') on one side of the mirror plane y = 0 (its image would overlap it: draw one half, or set mirror: false)"
+                    ),
+                    format!("sections from y = {lo} to {hi} m"),
+                ));
+            }
+            if let Some(j) = self.sections.windows(2).position(|w| {
+                w[0].leading_edge_m[1].abs() <= ZERO_M && w[1].leading_edge_m[1].abs() <= ZERO_M
+            }) {
+                return Err(VlmError::field(
+                    format!("{at}.mirror"),
+                    format!(
+                        "a mirrored surface ('{name}') off the mirror plane y = 0 (sections {j} and {} both lie in it, so the image would coincide with them: a fin on the centre line takes mirror: false)",
+                        j + 1
+                    ),
+                    "true",
+                ));
+            }
+        }
+        Ok(())
+    }
+}
 
 impl Configuration {
     /// Checks every field; the lattice is built from a configuration that passed.
@@ -309,17 +477,37 @@ impl Configuration {
                     ));
                 }
             }
-            let sides = if s.mirror { 2 } else { 1 };
-            panels += sides * s.spanwise_panels * s.chordwise_panels;
+            s.check_span_order(&at)?;
+            panels = panels.saturating_add(s.panel_count());
         }
         if panels > MAX_PANELS {
             return Err(VlmError::field(
                 "surfaces",
-                format!("at most {MAX_PANELS} panels in all"),
+                format!(
+                    "at most {MAX_PANELS} panels in all (sides x spanwise_panels x chordwise_panels; the factorisation's time grows as the cube of the count, about 10 s at {MAX_PANELS})"
+                ),
                 panels,
             ));
         }
         Ok(())
+    }
+
+    /// Panels in all (both sides of mirrored surfaces; saturating).
+    pub fn panel_count(&self) -> usize {
+        self.surfaces
+            .iter()
+            .fold(0usize, |n, s| n.saturating_add(s.panel_count()))
+    }
+
+    /// A warning when the panel count is near [`MAX_PANELS`] (at least [`WARN_PANELS`]): the
+    /// factorisation will take seconds. The library does not print; the caller shows it.
+    pub fn panel_warning(&self) -> Option<String> {
+        let n = self.panel_count();
+        (WARN_PANELS..=MAX_PANELS).contains(&n).then(|| {
+            format!(
+                "{n} panels, near the limit of {MAX_PANELS}: the lattice's factorisation grows as the cube of the panel count and takes seconds (about 3 s at 2000 panels, 10 s at 3000 on a 2-core machine); fewer spanwise_panels or chordwise_panels are faster"
+            )
+        })
     }
 }
 

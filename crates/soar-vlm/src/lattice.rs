@@ -316,10 +316,14 @@ pub struct Lattice {
 }
 
 impl Lattice {
-    /// Validates `config`, builds the panels, factorises the influence matrix and solves for
-    /// the six unit freestream and rotation inputs.
+    /// Validates `config`, orients each surface ([`Surface::oriented`]: a surface listed tip
+    /// first or drawn on the left of its mirror plane means what the same surface listed root
+    /// to tip on the right means), builds the panels, factorises the influence matrix and
+    /// solves for the six unit freestream and rotation inputs.
     pub fn new(config: &Configuration) -> Result<Self, VlmError> {
         config.validate()?;
+        let surfaces: Vec<Surface> = config.surfaces.iter().map(|s| s.oriented().0).collect();
+        // Control names in order of first appearance in the file (before orienting).
         let mut controls: Vec<String> = Vec::new();
         for s in &config.surfaces {
             for c in s.sections.iter().filter_map(|sec| sec.control.as_ref()) {
@@ -331,7 +335,7 @@ impl Lattice {
         let index = |name: &str| controls.iter().position(|c| c == name).unwrap_or(0);
         let mut panels = Vec::new();
         let mut strips = Vec::new();
-        for s in &config.surfaces {
+        for s in &surfaces {
             panel_surface(s, &index, &mut panels, &mut strips);
         }
         let n = panels.len();
@@ -383,9 +387,9 @@ impl Lattice {
                 e.cross(&(p.cp - r)).dot(&p.normal)
             }
         });
-        let unit_gamma = lu.solve(&rhs).ok_or(VlmError::Singular { panels: n })?;
+        let unit_gamma = lu.solve(&rhs).ok_or_else(|| singular(config, n))?;
         if unit_gamma.iter().any(|g| !g.is_finite()) {
-            return Err(VlmError::Singular { panels: n });
+            return Err(singular(config, n));
         }
         let unit_induced = [&bx * &unit_gamma, &by * &unit_gamma, &bz * &unit_gamma];
         let m = strips.len();
@@ -429,6 +433,40 @@ impl Lattice {
     pub fn reference(&self) -> &Reference {
         &self.reference
     }
+}
+
+/// Above this ratio of a chord to its surface's length along the span, a singular influence
+/// matrix is blamed on that chord (assumed: a plate a hundred times longer than wide is no
+/// lifting surface, and such a chord is usually a unit mistake).
+const CHORD_SPAN_RATIO: f64 = 100.0;
+
+/// The error of a singular influence matrix: naming the chord when one is out of all
+/// proportion to its surface's span, else [`VlmError::Singular`].
+fn singular(config: &Configuration, panels: usize) -> VlmError {
+    for (i, s) in config.surfaces.iter().enumerate() {
+        let span: f64 = s
+            .sections
+            .windows(2)
+            .map(|w| {
+                (w[1].leading_edge_m[1] - w[0].leading_edge_m[1])
+                    .hypot(w[1].leading_edge_m[2] - w[0].leading_edge_m[2])
+            })
+            .sum();
+        for (j, sec) in s.sections.iter().enumerate() {
+            if sec.chord_m > CHORD_SPAN_RATIO * span {
+                return VlmError::field(
+                    format!("surfaces[{i}].sections[{j}].chord_m"),
+                    format!(
+                        "a chord the lattice can resolve: the influence matrix is singular, and this chord is {:.3e} times the length of surface '{}' along the span ({span} m; is it in metres?)",
+                        sec.chord_m / span,
+                        s.name
+                    ),
+                    sec.chord_m,
+                );
+            }
+        }
+    }
+    VlmError::Singular { panels }
 }
 
 /// Velocity in the y–z plane at `p` of an infinite vortex of unit strength along +x through `a`:
