@@ -474,7 +474,7 @@ impl AirframeFile {
 /// [`AirframeFile::from_ron_str`].
 pub fn load_airframe(path: &Path) -> Result<AirframeFile, AeroError> {
     let name = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|source| AeroError::Io {
+    let text = crate::text_file::read_text_file(path).map_err(|source| AeroError::Io {
         file: name.clone(),
         source,
     })?;

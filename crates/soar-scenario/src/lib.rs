@@ -20,7 +20,8 @@ use std::path::{Path, PathBuf};
 
 pub use error::ScenarioError;
 pub use pipeline::{
-    ControllerFactory, Prepared, SixDofStart, prepare, prepare_with_controller, run,
+    ControllerFactory, MAX_STEPS_PER_CONTROLLER_PERIOD, MAX_STEPS_PER_RUN, MAX_TRAJECTORY_SAMPLES,
+    Prepared, SixDofStart, prepare, prepare_with_controller, run,
 };
 pub use schema::Scenario;
 pub use summary::{EndReason, RunSummary};
@@ -44,7 +45,7 @@ pub struct LoadedScenario {
 /// Reads a scenario file, applies `--set` overrides to its text, parses and validates it, and
 /// loads its airframe.
 pub fn load_scenario(path: &Path, overrides: &[Override]) -> Result<LoadedScenario, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+    let text = soar_aero::read_text_file(path).map_err(|source| ScenarioError::Read {
         path: path.to_owned(),
         source,
     })?;
@@ -198,7 +199,7 @@ pub enum CheckedFile {
 /// The kind is told by the document's top-level struct name (`Scenario(` or `Airframe(`); a
 /// document without one is read as a scenario.
 pub fn check_file(path: &Path) -> Result<CheckedFile, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+    let text = soar_aero::read_text_file(path).map_err(|source| ScenarioError::Read {
         path: path.to_owned(),
         source,
     })?;

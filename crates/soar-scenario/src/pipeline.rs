@@ -96,6 +96,110 @@ impl PreparedFlight<'_> {
             Self::PointMass { .. } => "point_mass",
         }
     }
+
+    /// The controller's own period, s.
+    fn controller_period_s(&self) -> f64 {
+        match self {
+            Self::SixDof { controller, .. } => controller.period_s(),
+            Self::PointMass { controller, .. } => controller.period_s(),
+        }
+    }
+}
+
+/// Most integrator steps between two controller instants (assumed: a million steps of the 6-DoF
+/// model take about two seconds here, so a step this small against the controller's period is a
+/// typo — `1e-12` for `1e-2` — not a convergence study, which needs ten or a hundred).
+pub const MAX_STEPS_PER_CONTROLLER_PERIOD: f64 = 1e6;
+
+/// Most integrator steps (or, for the adaptive integrator, controller instants) one run takes
+/// (assumed: 10⁸ steps of the 6-DoF model take about three minutes here; the thesis' longest
+/// scenario takes 33 000).
+pub const MAX_STEPS_PER_RUN: f64 = 1e8;
+
+/// Most trajectory samples one run records (assumed: 10⁷ samples hold about 3 GB in memory and
+/// in trajectory.csv; the thesis' longest scenario records 3 300).
+pub const MAX_TRAJECTORY_SAMPLES: f64 = 1e7;
+
+/// Refuses a run whose size the input alone makes unbounded: more integrator steps per
+/// controller period than [`MAX_STEPS_PER_CONTROLLER_PERIOD`], more steps (or controller
+/// instants) per run than [`MAX_STEPS_PER_RUN`], more samples than [`MAX_TRAJECTORY_SAMPLES`]. Each
+/// error names the fields that set the size and what they would give.
+fn check_run_size(
+    path: &Path,
+    limits: &FlightLimits,
+    integrator: &soar_dynamics::IntegratorSpec,
+    controller_period_s: f64,
+    duration_overridden: bool,
+) -> Result<(), ScenarioError> {
+    let duration_s = limits.duration_s;
+    let duration = if duration_overridden {
+        format!("the run's duration {duration_s} s (the command's --duration)")
+    } else {
+        format!("duration_s = {duration_s} s")
+    };
+    let period_s = crate::runner::effective_period_s(controller_period_s, integrator);
+    match *integrator {
+        soar_dynamics::IntegratorSpec::Rk4 { dt_s }
+        | soar_dynamics::IntegratorSpec::Euler { dt_s } => {
+            let per_period = (controller_period_s / dt_s).round();
+            if per_period > MAX_STEPS_PER_CONTROLLER_PERIOD {
+                return Err(ScenarioError::invalid(
+                    path,
+                    "integrator.dt_s",
+                    format!(
+                        "a step of {dt_s} s is {per_period:.3e} steps per controller period of \
+                         {controller_period_s} s; expected at most \
+                         {MAX_STEPS_PER_CONTROLLER_PERIOD:.0e} steps per period, a step of at least {:.3e} s",
+                        controller_period_s / MAX_STEPS_PER_CONTROLLER_PERIOD
+                    ),
+                ));
+            }
+            let steps = (duration_s / dt_s).ceil();
+            if steps > MAX_STEPS_PER_RUN {
+                return Err(ScenarioError::invalid(
+                    path,
+                    "duration_s",
+                    format!(
+                        "{duration} at integrator.dt_s = {dt_s} s is {steps:.3e} integrator \
+                         steps; a run takes at most {MAX_STEPS_PER_RUN:.0e}: shorten the run to at \
+                         most {:.6e} s or lengthen the step",
+                        MAX_STEPS_PER_RUN * dt_s
+                    ),
+                ));
+            }
+        }
+        _ => {
+            let instants = (duration_s / period_s).ceil();
+            if instants > MAX_STEPS_PER_RUN {
+                return Err(ScenarioError::invalid(
+                    path,
+                    "duration_s",
+                    format!(
+                        "{duration} at the controller's period of {period_s} s is {instants:.3e} \
+                         controller instants; a run takes at most {MAX_STEPS_PER_RUN:.0e}: \
+                         shorten the run to at most {:.6e} s",
+                        MAX_STEPS_PER_RUN * period_s
+                    ),
+                ));
+            }
+        }
+    }
+    let sample_every = (limits.sample_interval_s / period_s).round().max(1.0);
+    let samples = (duration_s / period_s).ceil() / sample_every + 2.0;
+    if samples > MAX_TRAJECTORY_SAMPLES {
+        return Err(ScenarioError::invalid(
+            path,
+            "duration_s",
+            format!(
+                "{duration} sampled every output.sample_interval_s = {} s (at least the \
+                 controller's period, {period_s} s) is {samples:.3e} trajectory samples; a run \
+                 records at most {MAX_TRAJECTORY_SAMPLES:.0e}: shorten the run or lengthen \
+                 output.sample_interval_s",
+                limits.sample_interval_s
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// Stage 1 of a run: validates `options` against the scenario and builds the models, the
@@ -194,7 +298,7 @@ fn prepare_inner<'a>(
         } else {
             scenario_folder.join(file)
         };
-        std::fs::read_to_string(&file).map_err(|e| format!("{}: {e}", file.display()))
+        soar_aero::read_text_file(&file).map_err(|e| format!("{}: {e}", file.display()))
     };
     #[allow(clippy::print_stderr)] // the user's only channel for a controller's notices
     let notify = |message: &str| eprintln!("soar: {message}");
@@ -241,6 +345,13 @@ fn prepare_inner<'a>(
             (built, limits)
         }
     };
+    check_run_size(
+        path,
+        &limits,
+        &scenario.integrator,
+        flight.controller_period_s(),
+        options.duration_s.is_some(),
+    )?;
     Ok(Prepared {
         loaded,
         env: common.env,

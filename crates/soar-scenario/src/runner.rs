@@ -103,6 +103,10 @@ pub(crate) fn effective_period_s(controller_period_s: f64, integrator: &Integrat
     }
 }
 
+/// Most trajectory samples reserved before a run (assumed: 65 536 samples, about 20 MB, hold the
+/// thesis' scenarios twenty times over; a longer run's vector grows).
+const PREALLOCATED_SAMPLES: u64 = 1 << 16;
+
 /// A model ready to fly: the equations, their environment and the integrator.
 pub(crate) struct Flight<'a, 'e, M, A: Atmosphere + ?Sized, W: WindField + ?Sized> {
     pub model: &'a M,
@@ -141,8 +145,12 @@ where
         let period_s = effective_period_s(controller.period_s(), &integrator_spec);
         let limits = self.limits;
         let sample_every = (limits.sample_interval_s / period_s).round().max(1.0) as u64;
+        // Reserved up to a bound, then grown as the run goes: a run that ends early (ground
+        // contact) after a long `duration_s` reserves no more than it records.
         let periods = (limits.duration_s / period_s).ceil() as u64;
-        let capacity = (periods / sample_every + 2) as usize;
+        let capacity = (periods / sample_every)
+            .saturating_add(2)
+            .min(PREALLOCATED_SAMPLES) as usize;
         let mut record = Record {
             samples: Vec::with_capacity(capacity),
             cycle_counter: Vec::with_capacity(capacity),

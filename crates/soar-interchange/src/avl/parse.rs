@@ -309,7 +309,7 @@ impl AvlStabilityDerivatives {
     /// [`AvlError::Read`] if the file cannot be read, else as [`AvlStabilityDerivatives::parse`].
     pub fn read(path: &std::path::Path) -> Result<Self, AvlError> {
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| AvlError::Read {
+        let text = soar_aero::read_text_file(path).map_err(|source| AvlError::Read {
             file: name.clone(),
             source,
         })?;
