@@ -270,6 +270,62 @@ pub(super) fn polar(
     ))
 }
 
+/// The geometry with every surface oriented by soar-vlm's rule (`Surface::oriented`,
+/// docs/vlm.md: a wing listed tip first or drawn on the left of its mirror plane is the same
+/// wing listed root to tip on the right), and a note for each surface changed. The lattice
+/// configuration is validated first, in the file's own order, so that an error names the
+/// sections as the file lists them.
+///
+/// # Errors
+/// [`GeometryError::Lattice`] naming the field.
+pub(super) fn oriented(
+    g: &GeometryFile,
+    origin: &str,
+) -> Result<(GeometryFile, Vec<String>), GeometryError> {
+    Configuration {
+        surfaces: g.surfaces.clone(),
+        reference: g.reference,
+    }
+    .validate()
+    .map_err(|source| GeometryError::Lattice {
+        file: origin.to_owned(),
+        source,
+    })?;
+    let mut out = g.clone();
+    let mut notes = Vec::new();
+    for (i, s) in out.surfaces.iter_mut().enumerate() {
+        let (o, changes) = s.oriented();
+        notes.extend(
+            changes
+                .into_iter()
+                .map(|c| format!("surfaces[{i}] ('{}'): {c}", s.name)),
+        );
+        *s = o;
+    }
+    Ok((out, notes))
+}
+
+/// A warning when the geometry's lattice (at the largest of `spans_m`, if any) has nearly as
+/// many panels as soar-vlm accepts: its factorisation takes seconds. `None` when it is far
+/// from the limit, or when the geometry is invalid (the conversion reports that).
+pub fn panel_warning(g: &GeometryFile, spans_m: &[f64]) -> Option<String> {
+    let (g, _) = oriented(g, "").ok()?;
+    let g = match spans_m
+        .iter()
+        .copied()
+        .filter(|b| b.is_finite())
+        .reduce(f64::max)
+    {
+        Some(b) => super::spans::telescoped(&g, b, "").ok()?,
+        None => g,
+    };
+    Configuration {
+        surfaces: g.surfaces,
+        reference: g.reference,
+    }
+    .panel_warning()
+}
+
 /// Geometry → airframe at the geometry's own span (`origin` names the file in the comments
 /// and errors).
 ///
@@ -277,6 +333,8 @@ pub(super) fn polar(
 /// [`GeometryError`] naming the file and field.
 pub fn convert_geometry(g: &GeometryFile, origin: &str) -> Result<GeometryAirframe, GeometryError> {
     check_scalars(g, origin)?;
+    let (oriented, mut notes) = oriented(g, origin)?;
+    let g = &oriented;
     let config = Configuration {
         surfaces: g.surfaces.clone(),
         reference: g.reference,
@@ -299,7 +357,6 @@ pub fn convert_geometry(g: &GeometryFile, origin: &str) -> Result<GeometryAirfra
         },
         e => e,
     })?;
-    let mut notes = Vec::new();
     let rows = rows(&solution, &mut notes);
     let text = airframe_text(&super::write::Document {
         geometry: g,

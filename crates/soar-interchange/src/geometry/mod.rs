@@ -70,7 +70,7 @@ mod convert;
 mod spans;
 mod write;
 
-pub use convert::{GeometryAirframe, convert_geometry};
+pub use convert::{GeometryAirframe, convert_geometry, panel_warning};
 pub use spans::{SpanAirframe, SpanSolution, convert_geometry_spans, telescoped};
 
 use serde::Deserialize;

@@ -8,7 +8,9 @@ use std::fmt::Write as _;
 use soar_aero::{AeroInput, AeroModel, AirframeFile, DragPolar};
 use soar_vlm::{BodyCoefficients, FlightCondition, Lattice, Solution, Surface};
 
-use super::convert::{SYMMETRY_ZERO, check_scalars, convert_geometry, field_error, soar_control};
+use super::convert::{
+    SYMMETRY_ZERO, check_scalars, convert_geometry, field_error, oriented, soar_control,
+};
 use super::write::{body, write_mass_propulsion};
 use super::{GeometryError, GeometryFile};
 use crate::avl::write::{one_line, ron_f64, ron_string};
@@ -258,6 +260,24 @@ fn check_spans(spans_m: &[f64], origin: &str) -> Result<(), GeometryError> {
 /// Solves the lattice of `g` telescoped to `span_m` at every condition the tables need.
 fn sample_span(g: &GeometryFile, span_m: f64, origin: &str) -> Result<SpanData, GeometryError> {
     let gb = telescoped(g, span_m, origin)?;
+    let panels = soar_vlm::Configuration {
+        surfaces: gb.surfaces.clone(),
+        reference: gb.reference,
+    }
+    .panel_count();
+    if panels > soar_vlm::MAX_PANELS {
+        let wing = wing_index(g, origin)?;
+        return Err(field_error(
+            origin,
+            SPANS_FIELD,
+            format!(
+                "wingspans whose lattice has at most {} panels: at {span_m} m the wing '{}' keeps its panel density with {} spanwise panels a side, {panels} panels in all (fewer spanwise_panels, or a shorter span)",
+                soar_vlm::MAX_PANELS,
+                gb.surfaces[wing].name,
+                gb.surfaces[wing].spanwise_panels
+            ),
+        ));
+    }
     let linear = convert_geometry(&gb, origin)?;
     let lattice = Lattice::new(&soar_vlm::Configuration {
         surfaces: gb.surfaces.clone(),
@@ -392,12 +412,13 @@ pub fn convert_geometry_spans(
 ) -> Result<SpanAirframe, GeometryError> {
     check_scalars(g, origin)?;
     check_spans(spans_m, origin)?;
+    let (oriented, mut notes) = oriented(g, origin)?;
+    let g = &oriented;
     let data: Vec<SpanData> = spans_m
         .iter()
         .map(|b| sample_span(g, *b, origin))
         .collect::<Result<_, _>>()?;
     let validity = validity_rad(&data, origin)?;
-    let mut notes = Vec::new();
     let (first, last) = (spans_m[0], spans_m[spans_m.len() - 1]);
     let reference_wingspan_m = g.reference.span_m.clamp(first, last);
     if reference_wingspan_m != g.reference.span_m {

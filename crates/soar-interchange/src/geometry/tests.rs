@@ -167,3 +167,203 @@ mod spans {
         assert!(e.contains("--spans"), "{e}");
     }
 }
+
+/// Hostile geometries: one meaning per geometry, refusals naming the field (issue 32).
+mod orientation {
+    use super::*;
+
+    fn albatross() -> GeometryFile {
+        GeometryFile::parse(ALBATROSS, "albatross-uav.ron").expect("parses")
+    }
+
+    /// The wing's sections listed tip first, each control on the section that begins its
+    /// interval in that order with its gain negated (its hinge line runs the other way).
+    fn wing_tip_first(g: &mut GeometryFile) {
+        let s = &mut g.surfaces[0].sections;
+        let n = s.len();
+        let controls: Vec<_> = s.iter().map(|x| x.control.clone()).collect();
+        s.reverse();
+        for (k, sec) in s.iter_mut().enumerate() {
+            sec.control = (k + 1 < n)
+                .then(|| controls[n - 2 - k].clone())
+                .flatten()
+                .map(|mut c| {
+                    c.gain = -c.gain;
+                    c
+                });
+        }
+    }
+
+    fn coefficients(out: &GeometryAirframe) -> Vec<f64> {
+        let s = &out.solution;
+        let d = &s.stability_derivatives;
+        let mut v = vec![
+            s.stability.lift,
+            d.alpha.lift,
+            d.alpha.pitch,
+            d.beta.roll,
+            d.roll_rate.roll,
+            s.trefftz.span_efficiency,
+        ];
+        v.extend(d.controls.iter().map(|(_, c)| c.roll + c.pitch + c.yaw));
+        v
+    }
+
+    fn assert_same(a: &GeometryAirframe, b: &GeometryAirframe) {
+        for (x, y) in coefficients(a).iter().zip(coefficients(b)) {
+            assert!((x - y).abs() < 1e-9 * (1.0 + x.abs()), "{x} against {y}");
+        }
+        same_model(&a.airframe, &b.airframe);
+    }
+
+    /// The two airframes' coefficients agree at a condition with every input non-zero.
+    fn same_model(a: &soar_aero::AirframeFile, b: &soar_aero::AirframeFile) {
+        use soar_aero::{AeroInput, AeroModel, ControlDeflections};
+        let x = AeroInput {
+            airspeed_mps: 15.0,
+            alpha_rad: 0.05,
+            beta_rad: 0.04,
+            rates_air_body_radps: nalgebra::Vector3::new(0.4, -0.3, 0.2),
+            controls: ControlDeflections {
+                elevator_rad: -0.03,
+                aileron_rad: 0.05,
+                rudder_rad: 0.02,
+            },
+            wingspan_m: Some(3.8),
+            bank_rad: 0.0,
+        };
+        let (p, q) = (
+            a.aero_model_ref().coefficients(&x),
+            b.aero_model_ref().coefficients(&x),
+        );
+        for (u, v) in [
+            (p.lift, q.lift),
+            (p.drag, q.drag),
+            (p.side_force, q.side_force),
+            (p.roll, q.roll),
+            (p.pitch, q.pitch),
+            (p.yaw, q.yaw),
+        ] {
+            assert!((u - v).abs() < 1e-9, "{p:?} against {q:?}");
+        }
+    }
+
+    #[test]
+    fn a_wing_listed_tip_first_is_the_same_airframe() {
+        let g = albatross();
+        let reference = convert_geometry(&g, "a.ron").expect("converts");
+        // 2 deg root incidence and NACA 2412 camber: CL well above zero at alpha_ref.
+        assert!(reference.solution.stability.lift > 0.4);
+        let mut tip = g.clone();
+        wing_tip_first(&mut tip);
+        let out = convert_geometry(&tip, "a.ron").expect("converts");
+        assert_same(&reference, &out);
+        assert!(
+            out.notes
+                .iter()
+                .any(|n| n.contains("surfaces[0] ('wing')") && n.contains("reverse order")),
+            "{:?}",
+            out.notes
+        );
+        // And --spans telescopes the tip-first wing as the root-first one.
+        let a = convert_geometry_spans(&g, "a.ron", &[3.5052, 4.0]).expect("converts");
+        let b = convert_geometry_spans(&tip, "a.ron", &[3.5052, 4.0]).expect("converts");
+        same_model(&a.airframe, &b.airframe);
+    }
+
+    #[test]
+    fn a_wing_drawn_on_the_left_and_mirrored_is_the_same_airframe() {
+        let g = albatross();
+        let reference = convert_geometry(&g, "a.ron").expect("converts");
+        let mut left = g.clone();
+        for s in &mut left.surfaces[0].sections {
+            s.leading_edge_m[1] = -s.leading_edge_m[1];
+        }
+        let out = convert_geometry(&left, "a.ron").expect("converts");
+        assert_same(&reference, &out);
+        assert!(
+            out.notes.iter().any(|n| n.contains("mirror image")),
+            "{:?}",
+            out.notes
+        );
+    }
+
+    #[test]
+    fn a_mirrored_wing_across_the_symmetry_plane_is_refused() {
+        let mut g = albatross();
+        g.surfaces[0].sections[0].leading_edge_m[1] = -0.3;
+        let e = convert_geometry(&g, "a.ron")
+            .expect_err("crosses")
+            .to_string();
+        assert!(
+            e.contains("a.ron") && e.contains("surfaces[0].mirror") && e.contains("'wing'"),
+            "{e}"
+        );
+        let e = convert_geometry_spans(&g, "a.ron", &[3.5, 4.0])
+            .expect_err("crosses")
+            .to_string();
+        assert!(e.contains("surfaces[0].mirror"), "{e}");
+    }
+
+    #[test]
+    fn a_mirrored_fin_in_the_symmetry_plane_is_refused() {
+        let mut g = albatross();
+        g.surfaces[2].mirror = true;
+        let e = convert_geometry(&g, "a.ron")
+            .expect_err("in the plane")
+            .to_string();
+        assert!(
+            e.contains("surfaces[2].mirror") && e.contains("'fin'"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn sections_out_of_order_are_refused_as_listed() {
+        let mut g = albatross();
+        g.surfaces[0].sections.swap(1, 2);
+        let e = convert_geometry(&g, "a.ron")
+            .expect_err("out of order")
+            .to_string();
+        assert!(
+            e.contains("surfaces[0].sections[2].leading_edge_m") && e.contains("span order"),
+            "{e}"
+        );
+        // On a tip-first wing, errors name the sections as the file lists them.
+        let mut g = albatross();
+        wing_tip_first(&mut g);
+        g.surfaces[0].sections[1].chord_m = -0.2;
+        let e = convert_geometry(&g, "a.ron")
+            .expect_err("chord")
+            .to_string();
+        assert!(e.contains("surfaces[0].sections[1].chord_m"), "{e}");
+    }
+
+    #[test]
+    fn a_span_past_the_panel_limit_names_the_option() {
+        let g = albatross();
+        for spans in [vec![3.5, 200.0], vec![3.5, 1e300]] {
+            let e = convert_geometry_spans(&g, "a.ron", &spans)
+                .expect_err("too many panels")
+                .to_string();
+            assert!(
+                e.contains("--spans") && e.contains(&soar_vlm::MAX_PANELS.to_string()),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn panel_counts_near_the_limit_warn() {
+        let mut g = albatross();
+        assert_eq!(panel_warning(&g, &[]), None);
+        g.surfaces[0].spanwise_panels = 170;
+        let w = panel_warning(&g, &[]).expect("a warning");
+        assert!(w.contains("near the limit"), "{w}");
+        // With --spans the largest span counts: 150 spanwise panels are 1888 in all at the
+        // geometry's span, more than 2000 at 4 m.
+        g.surfaces[0].spanwise_panels = 150;
+        assert_eq!(panel_warning(&g, &[]), None);
+        assert!(panel_warning(&g, &[3.0, 4.0]).is_some());
+    }
+}
