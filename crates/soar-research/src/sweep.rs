@@ -352,7 +352,8 @@ pub struct SweepManifest {
 }
 
 impl SweepManifest {
-    /// What makes `other` a different sweep, in words naming the manifest's fields, or `None`.
+    /// What makes `other` a different sweep, in words naming each manifest key that differs and
+    /// both its values (numbers in full precision, so that the two never read alike), or `None`.
     pub fn difference(&self, other: &Self) -> Option<String> {
         let mut differences = Vec::new();
         if self.scenario_hash != other.scenario_hash {
@@ -364,23 +365,78 @@ impl SweepManifest {
                 other.scenario_hash
             ));
         }
-        let paths = |m: &Self| {
+        let ranges = |m: &Self| {
             m.plan
                 .params
                 .iter()
-                .map(|p| format!("{}={}..{}:{}", p.path, p.start, p.end, p.step))
+                .map(|p| format!("{}={:?}..{:?}:{:?}", p.path, p.start, p.end, p.step))
                 .collect::<Vec<_>>()
                 .join(" ")
         };
-        if self.plan != other.plan {
+        let (mine, theirs) = (&self.plan, &other.plan);
+        if mine.params.len() != theirs.params.len() {
             differences.push(format!(
-                "`plan`: the parameters differ ({} against {})",
-                paths(self),
-                paths(other)
+                "`plan.params`: the parameters differ ({} against {})",
+                ranges(self),
+                ranges(other)
+            ));
+        } else {
+            for (i, (a, b)) in mine.params.iter().zip(&theirs.params).enumerate() {
+                if a.path != b.path {
+                    differences.push(format!(
+                        "`plan.params[{i}].path`: the parameters differ (`{}` against `{}`)",
+                        a.path, b.path
+                    ));
+                }
+                for (key, x, y) in [
+                    ("start", a.start, b.start),
+                    ("end", a.end, b.end),
+                    ("step", a.step, b.step),
+                ] {
+                    if x.to_bits() != y.to_bits() {
+                        differences.push(format!(
+                            "`plan.params[{i}].{key}` of {}: the parameters differ ({x:?} against \
+                             {y:?}; {} against {})",
+                            a.path,
+                            ranges(self),
+                            ranges(other)
+                        ));
+                    }
+                }
+            }
+        }
+        if mine.values.len() == theirs.values.len() {
+            for (i, (a, b)) in mine.values.iter().zip(&theirs.values).enumerate() {
+                if let Some(j) = (0..a.len().max(b.len()))
+                    .find(|&j| a.get(j).map(|v| v.to_bits()) != b.get(j).map(|v| v.to_bits()))
+                {
+                    let show = |v: Option<&f64>| v.map_or("none".to_owned(), |v| format!("{v:?}"));
+                    differences.push(format!(
+                        "`plan.values[{i}][{j}]`: the parameter values differ ({} against {}; {} \
+                         against {} values)",
+                        show(a.get(j)),
+                        show(b.get(j)),
+                        a.len(),
+                        b.len()
+                    ));
+                }
+            }
+        } else if mine.params.len() == theirs.params.len() {
+            differences.push(format!(
+                "`plan.values`: {} value lists against {}",
+                mine.values.len(),
+                theirs.values.len()
             ));
         }
-        if self.duration_s != other.duration_s {
-            let show = |d: Option<f64>| d.map_or("the scenario's".to_owned(), |d| format!("{d} s"));
+        if mine.case_count != theirs.case_count {
+            differences.push(format!(
+                "`plan.case_count`: {} cases against {}",
+                mine.case_count, theirs.case_count
+            ));
+        }
+        if self.duration_s.map(f64::to_bits) != other.duration_s.map(f64::to_bits) {
+            let show =
+                |d: Option<f64>| d.map_or("the scenario's".to_owned(), |d| format!("{d:?} s"));
             differences.push(format!(
                 "`duration_s`: the duration differs ({} against {})",
                 show(self.duration_s),
@@ -388,6 +444,32 @@ impl SweepManifest {
             ));
         }
         (!differences.is_empty()).then(|| differences.join("; "))
+    }
+
+    /// Why a manifest read from a file is not one a sweep writes (a plan whose values or case
+    /// count do not follow from its parameters, a shard out of range), or `None`.
+    fn inconsistency(&self) -> Option<String> {
+        let plan = match SweepPlan::new(self.plan.params.clone()) {
+            Ok(plan) => plan,
+            Err(error) => return Some(format!("`plan.params`: {error}")),
+        };
+        let mut problems = Vec::new();
+        if plan.values != self.plan.values {
+            problems.push("`plan.values` are not the values of `plan.params`".to_owned());
+        }
+        if plan.case_count != self.plan.case_count {
+            problems.push(format!(
+                "`plan.case_count` is {}, but `plan.params` make {} cases",
+                self.plan.case_count, plan.case_count
+            ));
+        }
+        if Shard::new(self.shard.index, self.shard.count).is_err() {
+            problems.push(format!(
+                "`shard` is {} of {}, expected 0 ≤ index < count",
+                self.shard.index, self.shard.count
+            ));
+        }
+        (!problems.is_empty()).then(|| problems.join("; "))
     }
 }
 
@@ -399,6 +481,36 @@ pub fn fnv1a_hex(bytes: &[u8]) -> String {
         hash = hash.wrapping_mul(0x0000_0100_0000_01b3);
     }
     format!("{hash:016x}")
+}
+
+/// Most worker threads per core a sweep starts (assumed: a case is compute-bound, so threads
+/// beyond the cores only hold memory; four per core leave room for a machine whose cores are
+/// shared).
+pub const MAX_JOBS_PER_CORE: usize = 4;
+
+/// Most worker threads a sweep starts on this machine: [`MAX_JOBS_PER_CORE`] per core.
+pub fn max_jobs() -> usize {
+    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get) * MAX_JOBS_PER_CORE
+}
+
+/// Checks `--jobs`: at least 1 and at most [`max_jobs`].
+///
+/// # Errors
+/// An error naming `--jobs` and the range expected.
+pub fn check_jobs(jobs: Option<usize>) -> Result<(), ScenarioError> {
+    let max = max_jobs();
+    match jobs {
+        Some(jobs) if jobs == 0 || jobs > max => Err(ScenarioError::invalid(
+            "--jobs",
+            "",
+            format!(
+                "expected 1 to {max} worker threads ({MAX_JOBS_PER_CORE} per core of this \
+                 machine's {}), found {jobs}",
+                max / MAX_JOBS_PER_CORE
+            ),
+        )),
+        _ => Ok(()),
+    }
 }
 
 /// Options of [`sweep`].
@@ -444,22 +556,122 @@ fn case_file(dir: &Path, k: usize) -> PathBuf {
 
 fn read_manifest(dir: &Path) -> Result<Option<SweepManifest>, ScenarioError> {
     let path = dir.join("sweep.json");
-    match std::fs::read_to_string(&path) {
+    let manifest: SweepManifest = match soar_aero::read_text_file(&path) {
         Ok(text) => serde_json::from_str(&text)
-            .map(Some)
-            .map_err(|e| ScenarioError::invalid(&path, "", format!("not a sweep manifest: {e}"))),
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-        Err(e) => Err(io_error(&path, e)),
+            .map_err(|e| ScenarioError::invalid(&path, "", format!("not a sweep manifest: {e}")))?,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) => {
+            return Err(ScenarioError::Read {
+                path: path.clone(),
+                source: e,
+            });
+        }
+    };
+    match manifest.inconsistency() {
+        Some(problem) => Err(ScenarioError::invalid(
+            &path,
+            "",
+            format!("not a manifest a sweep writes: {problem}"),
+        )),
+        None => Ok(Some(manifest)),
     }
 }
 
-/// A finished case's row, if its file exists and is whole: the expected header, one row and the
-/// final newline (a file cut short by a crash is not a finished case).
-fn finished_row(dir: &Path, k: usize, header: &str) -> Option<String> {
-    let text = std::fs::read_to_string(case_file(dir, k)).ok()?;
-    let (file_header, row) = text.split_once('\n')?;
-    let row = row.strip_suffix('\n')?;
-    (file_header == header && !row.is_empty() && !row.contains('\n')).then(|| row.to_owned())
+/// What a case file holds.
+#[derive(Debug, Clone, PartialEq)]
+enum CaseFile {
+    /// No file.
+    Missing,
+    /// A finished case: its row.
+    Row(String),
+    /// A file that is not this case's row of this sweep, and why.
+    Bad(String),
+}
+
+/// Reads case `k`'s file in `dir` and checks it: the plan's header, one row and the final newline
+/// (a file cut short by a crash is not a finished case), and a row that carries its own case
+/// number, the plan's parameter values for that case and the header's number of cells. A case
+/// file is checked, not trusted: a resumed sweep runs a bad one again, a merge refuses it.
+fn read_case(dir: &Path, k: usize, plan: &SweepPlan, header: &str) -> CaseFile {
+    let path = case_file(dir, k);
+    match soar_aero::read_text_file(&path) {
+        Ok(text) => match check_case_text(&text, k, plan, header) {
+            Ok(row) => CaseFile::Row(row.to_owned()),
+            Err(why) => CaseFile::Bad(why),
+        },
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => CaseFile::Missing,
+        Err(e) => CaseFile::Bad(format!("cannot read the file: {e}")),
+    }
+}
+
+/// The row of a case file's `text`, or why it is not case `k`'s row of `plan`.
+fn check_case_text<'t>(
+    text: &'t str,
+    k: usize,
+    plan: &SweepPlan,
+    header: &str,
+) -> Result<&'t str, String> {
+    let (file_header, row) = text
+        .split_once('\n')
+        .ok_or("cut short: no row after the header")?;
+    if file_header != header {
+        return Err(format!(
+            "its header is not this sweep's (expected `{header}`, found `{file_header}`)"
+        ));
+    }
+    let row = row
+        .strip_suffix('\n')
+        .ok_or("cut short: the row has no final newline")?;
+    if row.is_empty() || row.contains('\n') {
+        return Err("expected the header and exactly one row".to_owned());
+    }
+    let cells = csv_cells(row).ok_or("the row's quoted `error` cell is not closed")?;
+    let expected = header.split(',').count();
+    if cells.len() != expected {
+        return Err(format!(
+            "the row has {} cells, the header {expected}",
+            cells.len()
+        ));
+    }
+    if cells[0] != k.to_string() {
+        return Err(format!("the row is numbered `{}`, not case {k}", cells[0]));
+    }
+    for ((param, value), cell) in plan.params.iter().zip(plan.case_values(k)).zip(&cells[1..]) {
+        if cell.parse::<f64>().ok().map(f64::to_bits) != Some(value.to_bits()) {
+            return Err(format!(
+                "the row's `{}` is `{cell}`, but case {k} has {value:?}",
+                param.path
+            ));
+        }
+    }
+    Ok(row)
+}
+
+/// The cells of one CSV row as the sweep writes it (a quoted cell with doubled quotes, which only
+/// the `error` cell is), or `None` for a quote that is not closed.
+fn csv_cells(row: &str) -> Option<Vec<String>> {
+    let mut cells = Vec::new();
+    let mut cell = String::new();
+    let mut chars = row.chars().peekable();
+    let mut quoted = false;
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (true, '"') if chars.peek() == Some(&'"') => {
+                chars.next();
+                cell.push('"');
+            }
+            (true, '"') => quoted = false,
+            (true, c) => cell.push(c),
+            (false, '"') if cell.is_empty() => quoted = true,
+            (false, ',') => cells.push(std::mem::take(&mut cell)),
+            (false, c) => cell.push(c),
+        }
+    }
+    if quoted {
+        return None;
+    }
+    cells.push(cell);
+    Some(cells)
 }
 
 /// Writes `contents` to `path` atomically (a temporary file in the same folder, renamed over
@@ -499,8 +711,9 @@ fn write_case(dir: &Path, k: usize, header: &str, row: &str) -> Result<(), Scena
 /// case order). `progress(done, total)` is called after each case (from worker threads).
 ///
 /// # Errors
-/// The scenario cannot be read, `out` holds a different sweep, or an output cannot be written. A
-/// case whose overrides make the scenario invalid is not an error: its row records the message.
+/// `options.jobs` out of range ([`check_jobs`]), the scenario cannot be read, `out` holds a
+/// different sweep, or an output cannot be written. A case whose overrides make the scenario
+/// invalid is not an error: its row records the message.
 pub fn sweep(
     scenario_path: &Path,
     plan: &SweepPlan,
@@ -508,7 +721,8 @@ pub fn sweep(
     out: &Path,
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<SweepReport, ScenarioError> {
-    let text = std::fs::read_to_string(scenario_path).map_err(|source| ScenarioError::Read {
+    check_jobs(options.jobs)?;
+    let text = soar_aero::read_text_file(scenario_path).map_err(|source| ScenarioError::Read {
         path: scenario_path.to_owned(),
         source,
     })?;
@@ -544,11 +758,11 @@ pub fn sweep(
     let mut rows: BTreeMap<usize, String> = BTreeMap::new();
     let mut todo: Vec<usize> = Vec::new();
     for &k in &owned {
-        match finished_row(out, k, &header) {
-            Some(row) => {
+        match read_case(out, k, plan, &header) {
+            CaseFile::Row(row) => {
                 rows.insert(k, row);
             }
-            None => todo.push(k),
+            CaseFile::Missing | CaseFile::Bad(_) => todo.push(k),
         }
     }
     let resumed = rows.len();
@@ -662,7 +876,7 @@ fn assemble(
     for k in case_files(dir) {
         if k < plan.case_count
             && !rows.contains_key(&k)
-            && let Some(row) = finished_row(dir, k, &header)
+            && let CaseFile::Row(row) = read_case(dir, k, plan, &header)
         {
             rows.insert(k, row);
         }
@@ -699,7 +913,8 @@ pub struct MergeReport {
 /// A folder without a manifest, folders of different sweeps, or an output that cannot be written.
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, ScenarioError> {
     let mut manifest: Option<SweepManifest> = None;
-    let mut rows: BTreeMap<usize, String> = BTreeMap::new();
+    // Each case's row and the file it came from.
+    let mut rows: BTreeMap<usize, (String, PathBuf)> = BTreeMap::new();
     if inputs.is_empty() {
         return Err(ScenarioError::invalid(
             "merge",
@@ -728,12 +943,42 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, ScenarioErro
             ));
         }
         let header = this.plan.header();
-        for k in case_files(dir) {
-            if k < this.plan.case_count
-                && let std::collections::btree_map::Entry::Vacant(slot) = rows.entry(k)
-                && let Some(row) = finished_row(dir, k, &header)
-            {
-                slot.insert(row);
+        let mut found = case_files(dir);
+        found.sort_unstable();
+        found.dedup();
+        for k in found.into_iter().filter(|&k| k < this.plan.case_count) {
+            let file = case_file(dir, k);
+            let row = match read_case(dir, k, &this.plan, &header) {
+                CaseFile::Row(row) => row,
+                // Listed a moment ago, gone now: not part of this input.
+                CaseFile::Missing => continue,
+                CaseFile::Bad(why) => {
+                    return Err(ScenarioError::invalid(
+                        &file,
+                        "",
+                        format!(
+                            "not case {k}'s row of this sweep: {why}; run its sweep again into \
+                             that folder (a resumed sweep runs a bad case again) or delete the file"
+                        ),
+                    ));
+                }
+            };
+            match rows.entry(k) {
+                std::collections::btree_map::Entry::Vacant(slot) => {
+                    slot.insert((row, file));
+                }
+                std::collections::btree_map::Entry::Occupied(seen) if seen.get().0 != row => {
+                    return Err(ScenarioError::invalid(
+                        &file,
+                        "",
+                        format!(
+                            "case {k} differs from the same case in {}: the inputs disagree on \
+                             what case {k} gave; keep one of them",
+                            seen.get().1.display()
+                        ),
+                    ));
+                }
+                std::collections::btree_map::Entry::Occupied(_) => {}
             }
         }
         manifest.get_or_insert(this);
@@ -754,6 +999,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeReport, ScenarioErro
         ));
     }
     create_cases_dir(out)?;
+    let rows: BTreeMap<usize, String> = rows.into_iter().map(|(k, (row, _))| (k, row)).collect();
     for (k, row) in &rows {
         write_case(out, *k, &header, row)?;
     }
@@ -824,22 +1070,140 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("soar-sweep-unit-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         create_cases_dir(&dir).unwrap();
-        write_case(&dir, 3, "case,a", "3,1").unwrap();
-        assert_eq!(finished_row(&dir, 3, "case,a").as_deref(), Some("3,1"));
+        let plan = SweepPlan::new(vec![range("a=1..5:1")]).unwrap();
+        let header = plan.header();
+        let row = case_row(&plan, 3, &Err("no, \"really\"".to_owned()));
+        write_case(&dir, 3, &header, &row).unwrap();
         assert_eq!(
-            finished_row(&dir, 3, "case,b"),
-            None,
+            read_case(&dir, 3, &plan, &header),
+            CaseFile::Row(row.clone())
+        );
+        assert_eq!(read_case(&dir, 2, &plan, &header), CaseFile::Missing);
+        let other = SweepPlan::new(vec![range("b=1..5:1")]).unwrap();
+        assert!(
+            matches!(read_case(&dir, 3, &other, &other.header()), CaseFile::Bad(why) if why.contains("header")),
             "another sweep's header"
         );
-        for torn in ["", "case,a", "case,a\n", "case,a\n3,1"] {
-            std::fs::write(case_file(&dir, 4), torn).unwrap();
-            assert_eq!(finished_row(&dir, 4, "case,a"), None, "{torn:?}");
+        for torn in [
+            String::new(),
+            header.clone(),
+            format!("{header}\n"),
+            format!("{header}\n{row}"),
+        ] {
+            std::fs::write(case_file(&dir, 4), &torn).unwrap();
+            assert!(
+                matches!(read_case(&dir, 4, &plan, &header), CaseFile::Bad(why) if why.contains("cut short") || why.contains("one row")),
+                "{torn:?}"
+            );
         }
         std::fs::write(dir.join("cases").join("notes.txt"), "").unwrap();
         let mut found = case_files(&dir);
         found.sort_unstable();
         assert_eq!(found, vec![3, 4]);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Issue 32: a row renumbered, a parameter value changed, a cell added or removed, an open
+    /// quote: each is named, never taken for the case.
+    #[test]
+    fn a_row_must_carry_its_case_its_values_and_every_cell() {
+        let plan = SweepPlan::new(vec![range("a=1..5:1"), range("b=0.1..0.2:0.1")]).unwrap();
+        let header = plan.header();
+        let row = case_row(&plan, 3, &Err("bad, \"x\"".to_owned()));
+        let text = |row: &str| format!("{header}\n{row}\n");
+        assert_eq!(
+            check_case_text(&text(&row), 3, &plan, &header),
+            Ok(row.as_str())
+        );
+        let bad = |row: String, expected: &str| {
+            let why = check_case_text(&text(&row), 3, &plan, &header).unwrap_err();
+            assert!(why.contains(expected), "{row}: {why}");
+        };
+        // Case 3 is a = 2, b = 0.2.
+        assert!(row.starts_with("3,2,0.2,error,"), "{row}");
+        bad(row.replacen("3,", "4,", 1), "numbered `4`, not case 3");
+        bad(
+            row.replacen("3,2,", "3,2.5,", 1),
+            "`a` is `2.5`, but case 3 has 2.0",
+        );
+        bad(row.replacen("3,2,0.2", "3,2,0.20000000000000004", 1), "`b`");
+        bad(format!("{row},extra"), "cells, the header");
+        bad(row.replacen("error,", "", 1), "cells, the header");
+        bad(format!("{row}\""), "not closed");
+        assert_eq!(
+            csv_cells("1,\"a,\"\"b\"\"\",c"),
+            Some(vec!["1".to_owned(), "a,\"b\"".to_owned(), "c".to_owned()])
+        );
+    }
+
+    fn manifest(params: &[&str], duration_s: Option<f64>) -> SweepManifest {
+        SweepManifest {
+            scenario: PathBuf::from("s.ron"),
+            scenario_hash: "0".to_owned(),
+            plan: SweepPlan::new(params.iter().map(|p| range(p)).collect()).unwrap(),
+            duration_s,
+            shard: Shard::default(),
+        }
+    }
+
+    /// Issue 32: a manifest difference names the key and both values, and the two never print
+    /// alike (before: "the parameters differ (a=0.1..0.3:0.1 against a=0.1..0.3:0.1)" for a
+    /// plan whose values had been edited).
+    #[test]
+    fn a_manifest_difference_names_the_key_and_both_values() {
+        let a = manifest(&["a=0.1..0.3:0.1"], Some(5.0));
+        let mut b = a.clone();
+        b.plan.values[0][2] = 0.30000000000000004;
+        let text = a.difference(&b).unwrap();
+        assert!(
+            text.contains("`plan.values[0][2]`")
+                && text.contains("(0.3 against 0.30000000000000004"),
+            "{text}"
+        );
+        let c = manifest(&["a=0.1..0.30000000000000004:0.1"], Some(5.000000000000001));
+        let text = a.difference(&c).unwrap();
+        assert!(
+            text.contains(
+                "`plan.params[0].end` of a: the parameters differ (0.3 against 0.30000000000000004"
+            ),
+            "{text}"
+        );
+        assert!(
+            text.contains("(5.0 s against 5.000000000000001 s)"),
+            "{text}"
+        );
+        let d = manifest(&["a=0.1..0.3:0.1", "b=1"], None);
+        let text = a.difference(&d).unwrap();
+        assert!(
+            text.contains("`plan.params`: the parameters differ") && !text.contains("case_count"),
+            "{text}"
+        );
+        assert_eq!(a.difference(&a.clone()), None);
+        // Through JSON and back, a manifest is the same sweep (floats parse exactly).
+        let json = serde_json::to_string_pretty(&c).unwrap();
+        let back: SweepManifest = serde_json::from_str(&json).unwrap();
+        assert_eq!(c.difference(&back), None, "{json}");
+        assert_eq!(back.inconsistency(), None);
+    }
+
+    #[test]
+    fn a_manifest_whose_plan_does_not_follow_from_its_parameters_is_refused() {
+        let good = manifest(&["a=1..5:1"], None);
+        assert_eq!(good.inconsistency(), None);
+        let mut values = good.clone();
+        values.plan.values[0][1] = 2.5;
+        assert!(values.inconsistency().unwrap().contains("`plan.values`"));
+        let mut count = good.clone();
+        count.plan.case_count = 1 << 60;
+        assert!(
+            count
+                .inconsistency()
+                .unwrap()
+                .contains("`plan.case_count` is 1152921504606846976")
+        );
+        let mut shard = good;
+        shard.shard = Shard { index: 3, count: 2 };
+        assert!(shard.inconsistency().unwrap().contains("`shard`"));
     }
 
     #[test]

@@ -372,3 +372,172 @@ fn the_tilted_circle_keeps_its_total_energy() {
     let exchange = 0.5 * (v_hi * v_hi - v_lo * v_lo) / (9.80665 * (h_hi - h_lo));
     assert!((exchange - 1.0).abs() < 0.01, "{exchange}");
 }
+
+/// Issue 32: case files are checked, not trusted. A resumed sweep runs again a case whose file
+/// is renumbered, carries another value of a parameter or a cell too many; a merge refuses such a
+/// file naming it, and two inputs that disagree on one case are refused naming both files.
+#[test]
+fn tampered_case_files_are_rerun_on_resume_and_refused_by_merge() {
+    let path = scenario_path(LOG_SHEAR);
+    let plan = SweepPlan::new(vec!["wind.reference.speed_mps=8..12:1".parse().unwrap()]).unwrap();
+    let options = SweepOptions {
+        jobs: Some(1),
+        shard: Shard::default(),
+        duration_s: Some(1.0),
+    };
+    let dir = scratch("tampered");
+    let first = sweep(&path, &plan, &options, &dir, &no_progress).unwrap();
+    assert_eq!(first.ran, 5);
+    let original = read(&first.results);
+    let case = |k: usize| dir.join("cases").join(format!("{k:08}.csv"));
+    let tamper = |k: usize, from: &str, to: &str| {
+        let text = read(&case(k));
+        let (header, row) = text.split_once('\n').unwrap();
+        let changed = row.replacen(from, to, 1);
+        assert_ne!(changed, row);
+        std::fs::write(case(k), format!("{header}\n{changed}")).unwrap();
+    };
+    tamper(1, "1,9,", "2,9,"); // renumbered
+    tamper(2, "2,10,", "2,10.5,"); // another parameter value
+    tamper(3, "\n", ",extra\n"); // a cell too many
+    let merged_dir = scratch("tampered-merged");
+    let error = merge(std::slice::from_ref(&dir), &merged_dir)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("00000001.csv") && error.contains("numbered `2`, not case 1"),
+        "{error}"
+    );
+    let resumed = sweep(&path, &plan, &options, &dir, &no_progress).unwrap();
+    assert_eq!((resumed.ran, resumed.resumed), (3, 2));
+    assert_eq!(read(&resumed.results), original);
+
+    // The same case, two different rows, in two inputs.
+    let other = scratch("tampered-other");
+    let copy = sweep(&path, &plan, &options, &other, &no_progress).unwrap();
+    assert_eq!(copy.ran, 5);
+    let other_case = other.join("cases").join("00000004.csv");
+    let text = read(&other_case);
+    let (head, tail) = text.rsplit_once(",none\n").unwrap();
+    std::fs::write(&other_case, format!("{head},changed\n{tail}")).unwrap();
+    let error = merge(&[dir.clone(), other.clone()], &merged_dir)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains(&other_case.display().to_string())
+            && error.contains(&case(4).display().to_string())
+            && error.contains("case 4 differs"),
+        "{error}"
+    );
+    for d in [&dir, &merged_dir, &other] {
+        let _ = std::fs::remove_dir_all(d);
+    }
+}
+
+/// Issue 32: `--jobs` is capped by the cores, and the options of min-wind that would make it run
+/// without end or accept anything are refused naming the option, before any run.
+#[test]
+fn counts_and_meaningless_options_are_refused_by_name() {
+    let path = scenario_path(LOG_SHEAR);
+    let options = SweepOptions {
+        jobs: Some(10_000),
+        shard: Shard::default(),
+        duration_s: Some(1.0),
+    };
+    let dir = scratch("jobs");
+    let error = sweep(&path, &plan(), &options, &dir, &no_progress)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        error.contains("--jobs") && error.contains("found 10000"),
+        "{error}"
+    );
+    assert!(
+        !dir.join("sweep.json").exists(),
+        "checked before any output"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+
+    let base = MinWindOptions {
+        param: "wind.reference.speed_mps".to_owned(),
+        lo: 4.0,
+        hi: 12.0,
+        cycles: 2,
+        tol: 0.5,
+        margin_fraction: soar_research::min_wind::DEFAULT_MARGIN_FRACTION,
+        duration_s: Some(1.0),
+        overrides: Vec::new(),
+        scan_points: 3,
+    };
+    for (options, option, expected) in [
+        (
+            MinWindOptions {
+                tol: 1e-17,
+                ..base.clone()
+            },
+            "--tol",
+            "spacing of floating-point numbers",
+        ),
+        (
+            MinWindOptions {
+                scan_points: 100_000,
+                ..base.clone()
+            },
+            "--scan",
+            "to 1000 points, found 100000",
+        ),
+        (
+            MinWindOptions {
+                margin_fraction: 1e9,
+                ..base.clone()
+            },
+            "--margin",
+            "found 1000000000",
+        ),
+        (
+            MinWindOptions {
+                lo: -1e308,
+                hi: 1e308,
+                ..base.clone()
+            },
+            "--range",
+            "finite width",
+        ),
+    ] {
+        let error = min_wind(&path, &options, &mut |_| panic!("nothing flies"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            error.contains(&format!("field `{option}`")) && error.contains(expected),
+            "{error}"
+        );
+    }
+}
+
+/// Issue 32: runs that complete their whole duration with fewer cycles than asked are refused for
+/// the duration, named as the user gave it, not with "raise HI".
+#[test]
+fn a_duration_too_short_for_the_cycles_is_named_as_such() {
+    let path = scenario_path(LOG_SHEAR);
+    let options = MinWindOptions {
+        param: "wind.reference.speed_mps".to_owned(),
+        lo: 10.0,
+        hi: 12.0,
+        cycles: 3,
+        tol: 0.5,
+        margin_fraction: soar_research::min_wind::DEFAULT_MARGIN_FRACTION,
+        duration_s: Some(16.0),
+        overrides: Vec::new(),
+        scan_points: 2,
+    };
+    let result = min_wind(&path, &options, &mut |_| {}).unwrap();
+    let top = result.evaluations.last().unwrap();
+    assert_eq!(top.end_reason, "completed", "{top:?}");
+    let refused = result.refused.unwrap();
+    assert!(
+        refused.starts_with("--duration 16 s: too short for 3 cycles")
+            && refused.contains("raise --duration")
+            && !refused.contains("raise HI"),
+        "{refused}"
+    );
+}
