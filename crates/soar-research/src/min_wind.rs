@@ -60,6 +60,19 @@ pub struct MinWindOptions {
     pub scan_points: usize,
 }
 
+/// Most values of the coarse scan (assumed: each is a whole run; a thousand resolve a band a
+/// thousandth of the range wide, far finer than any wind a controller is tuned to).
+pub const MAX_SCAN_POINTS: usize = 1000;
+
+/// The energy margin must be below this fraction: at 1, cycle N may end with no air-relative
+/// energy at all and still sustain.
+pub const MAX_MARGIN_FRACTION: f64 = 1.0;
+
+/// The gap between `magnitude` (≥ 0, finite) and the next larger double.
+fn double_spacing(magnitude: f64) -> f64 {
+    magnitude.next_up() - magnitude
+}
+
 /// Default number of scan points (assumed: five values resolve a failing band a quarter of the
 /// range wide, for five runs on two cores).
 pub const DEFAULT_SCAN_POINTS: usize = 5;
@@ -163,11 +176,32 @@ pub fn min_wind(
     log: &mut dyn FnMut(&Evaluation),
 ) -> Result<MinWindResult, ScenarioError> {
     let bad = |field: &str, message: &str| ScenarioError::invalid("min-wind", field, message);
-    if !(options.lo.is_finite() && options.hi.is_finite() && options.lo < options.hi) {
-        return Err(bad("--range", "expected LO..HI with finite LO < HI"));
+    if !(options.lo.is_finite()
+        && options.hi.is_finite()
+        && options.lo < options.hi
+        && (options.hi - options.lo).is_finite())
+    {
+        return Err(bad(
+            "--range",
+            "expected LO..HI with finite LO < HI (and a finite width HI − LO)",
+        ));
     }
     if !(options.tol.is_finite() && options.tol > 0.0) {
         return Err(bad("--tol", "expected a finite number > 0"));
+    }
+    // The bisection halves the bracket until it is no wider than `tol`: a `tol` below the
+    // spacing of doubles at the bracket is never reached.
+    let spacing = double_spacing(options.lo.abs().max(options.hi.abs()));
+    if options.tol < spacing {
+        return Err(bad(
+            "--tol",
+            &format!(
+                "{} is below the spacing of floating-point numbers at the bracket {}..{} \
+                 ({spacing:e}), so the bisection could never narrow the bracket to it; expected a \
+                 --tol of at least {spacing:e}",
+                options.tol, options.lo, options.hi
+            ),
+        ));
     }
     if options.cycles < 2 {
         return Err(bad(
@@ -175,8 +209,18 @@ pub fn min_wind(
             "expected ≥ 2 (cycle 1 is the reference the criterion compares with)",
         ));
     }
-    if !(options.margin_fraction.is_finite() && options.margin_fraction >= 0.0) {
-        return Err(bad("--margin", "expected a finite fraction ≥ 0"));
+    if !(options.margin_fraction.is_finite()
+        && (0.0..MAX_MARGIN_FRACTION).contains(&options.margin_fraction))
+    {
+        return Err(bad(
+            "--margin",
+            &format!(
+                "expected a fraction ≥ 0 and below {MAX_MARGIN_FRACTION} of cycle 1's end energy \
+                 (a margin of {MAX_MARGIN_FRACTION} or more lets cycle N lose all of it, so any \
+                 run would sustain), found {}",
+                options.margin_fraction
+            ),
+        ));
     }
     let path_segments: Vec<String> = options
         .param
@@ -189,16 +233,24 @@ pub fn min_wind(
             "expected a dotted path such as wind.reference.speed_mps",
         ));
     }
-    if options.scan_points < 2 {
-        return Err(bad("--scan", "expected at least 2 points (LO and HI)"));
+    if !(2..=MAX_SCAN_POINTS).contains(&options.scan_points) {
+        return Err(bad(
+            "--scan",
+            &format!(
+                "expected 2 (LO and HI) to {MAX_SCAN_POINTS} points, found {}",
+                options.scan_points
+            ),
+        ));
     }
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+    let text = soar_aero::read_text_file(path).map_err(|source| ScenarioError::Read {
         path: path.to_owned(),
         source,
     })?;
     // The scenario must load with the overrides and the bracket's ends before anything flies.
+    let mut scenario_duration_s = 0.0;
     for value in [options.lo, options.hi] {
-        load_scenario_str(&text, path, &with_value(options, &path_segments, value))?;
+        let loaded = load_scenario_str(&text, path, &with_value(options, &path_segments, value))?;
+        scenario_duration_s = loaded.scenario.duration_s;
     }
     let search = Search {
         text: &text,
@@ -224,14 +276,32 @@ pub fn min_wind(
     let sustained: Vec<bool> = evaluations.iter().map(|e| e.sustained).collect();
     let n = sustained.len();
     let non_monotone = failing_bands(&scan, &sustained);
-    let refused = if !sustained[n - 1] {
+    let top = &evaluations[n - 1];
+    let refused = if !sustained[n - 1]
+        && top.end_reason == "completed"
+        && top.cycles < options.cycles
+    {
+        // The run at HI flew to its end: the duration, not the wind, is what falls short.
+        let (duration, raise) = match options.duration_s {
+            Some(d) => (format!("--duration {d} s"), "raise --duration"),
+            None => (
+                format!("the scenario's duration_s = {scenario_duration_s} s"),
+                "raise duration_s (or give --duration)",
+            ),
+        };
         Some(format!(
-            "HI = {} does not sustain {} cycles; raise HI",
-            options.hi, options.cycles
+            "{}: too short for {} cycles: the run at HI = {} completes its whole duration with {} \
+             complete cycles; {raise}",
+            duration, options.cycles, options.hi, top.cycles
+        ))
+    } else if !sustained[n - 1] {
+        Some(format!(
+            "--range: HI = {} does not sustain {} cycles ({}); raise HI",
+            options.hi, options.cycles, top.reason
         ))
     } else if sustained[0] {
         Some(format!(
-            "LO = {} already sustains {} cycles; lower LO",
+            "--range: LO = {} already sustains {} cycles; lower LO",
             options.lo, options.cycles
         ))
     } else {
@@ -244,6 +314,10 @@ pub fn min_wind(
         let (mut lo, mut hi) = (scan[j], scan[j + 1]);
         while hi - lo > options.tol {
             let mid = 0.5 * (lo + hi);
+            // No double lies between them: the bracket cannot shrink further.
+            if mid <= lo || mid >= hi {
+                break;
+            }
             let (e, _) = search.evaluate(mid)?;
             log(&e);
             let ok = e.sustained;

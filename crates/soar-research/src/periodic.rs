@@ -114,6 +114,10 @@ impl CloseOn {
     }
 }
 
+/// Most cycles of the drift check (assumed: ten thousand cycles show any drift a closed cycle
+/// has; the run's length is this many periods).
+pub const MAX_CHECK_CYCLES: u32 = 10_000;
+
 /// Newton's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeriodicOptions {
@@ -367,6 +371,16 @@ pub fn close_scheduled_cycle(
 ) -> Result<PeriodicCycle, ScenarioError> {
     let path = loaded.path.as_path();
     let field = "model.controller";
+    if !(1..=MAX_CHECK_CYCLES).contains(&options.check_cycles) {
+        return Err(ScenarioError::invalid(
+            "periodic",
+            "--cycles",
+            format!(
+                "expected 1 to {MAX_CHECK_CYCLES} cycles for the drift check, found {}",
+                options.check_cycles
+            ),
+        ));
+    }
     let ModelSpec::PointMass {
         controller: PointMassControllerSpec::Scheduled(config),
     } = &loaded.scenario.model

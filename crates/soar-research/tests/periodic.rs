@@ -317,3 +317,25 @@ fn a_cycle_beyond_the_polar_is_not_called_closed() {
     assert!(reason.contains("stop.max_load_factor 1.2"), "{reason}");
     assert!(cycle.max_load_factor > 1.2);
 }
+
+/// Issue 32: the drift check's cycle count is capped, named as the command's `--cycles`, before
+/// anything flies (before: `--cycles 4000000000` asked for a run of four billion periods).
+#[test]
+fn the_drift_checks_cycle_count_is_capped_by_name() {
+    let loaded = load(SNAKING[0], &[]);
+    for cycles in [0, soar_research::periodic::MAX_CHECK_CYCLES + 1, u32::MAX] {
+        let error = close_scheduled_cycle(
+            &loaded,
+            &PeriodicOptions {
+                check_cycles: cycles,
+                ..Default::default()
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            error.contains("field `--cycles`") && error.contains(&format!("found {cycles}")),
+            "{error}"
+        );
+    }
+}

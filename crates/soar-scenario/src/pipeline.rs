@@ -133,7 +133,7 @@ fn check_run_size(
 ) -> Result<(), ScenarioError> {
     let duration_s = limits.duration_s;
     let duration = if duration_overridden {
-        format!("the run's duration {duration_s} s (the command's --duration)")
+        format!("the run's duration {duration_s} s (set by the command: --duration)")
     } else {
         format!("duration_s = {duration_s} s")
     };
