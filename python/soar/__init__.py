@@ -10,7 +10,9 @@ Rust functions as the ``soar`` command line::
 
 Errors are Python exceptions carrying the command line's message (file, line, field and what
 was expected): :class:`ScenarioError` for invalid input, :class:`OutputError` for a file that
-could not be written, both :class:`SoarError`.
+could not be written, both :class:`SoarError`. A failure inside soar itself (a Rust panic, a
+bug) is caught and raised as :class:`InternalError`, a subclass of :class:`ScenarioError`:
+no call ends in pyo3's ``PanicException``.
 
 The Gymnasium environments (``soar/DynamicSoaring-v0``) are in :mod:`soar.envs`.
 """
@@ -18,6 +20,7 @@ The Gymnasium environments (``soar/DynamicSoaring-v0``) are in :mod:`soar.envs`.
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple, Union
@@ -25,9 +28,10 @@ from typing import Any, Dict, Iterable, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 
 from soar import _soar
-from soar._soar import OutputError, Scenario, ScenarioError, SoarError
+from soar._soar import InternalError, OutputError, Scenario, ScenarioError, SoarError
 
 __all__ = [
+    "InternalError",
     "OutputError",
     "RunResult",
     "Scenario",
@@ -46,12 +50,25 @@ PathLike = Union[str, "os.PathLike[str]"]
 Overrides = Union[Mapping[str, Any], Iterable[str], None]
 
 
+def _ron_float(value: float) -> str:
+    """A float as RON writes it: ``NaN``, ``inf`` and ``-inf`` for the non-finite values (Python's
+    ``repr`` gives ``nan``, which RON does not read), else Python's shortest round-trip repr."""
+    if math.isnan(value):
+        return "NaN"
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return repr(value)
+
+
 def _ron_value(value: Any) -> str:
-    """A Python value as the RON text of a ``--set`` override."""
-    if isinstance(value, bool):
+    """A Python value as the RON text of a ``--set`` override (a non-finite float is written as
+    RON's ``NaN``/``inf``, so the scenario's validation names the field it reaches)."""
+    if isinstance(value, (bool, np.bool_)):
         return "true" if value else "false"
     if isinstance(value, (int, float, np.integer, np.floating)):
-        return repr(float(value)) if isinstance(value, (float, np.floating)) else str(int(value))
+        if isinstance(value, (float, np.floating)):
+            return _ron_float(float(value))
+        return str(int(value))
     if value is None:
         return "None"
     # A string is RON text written by the caller (`"Some(2.0)"`, `"Isa1976(...)"`).
@@ -186,7 +203,7 @@ def _param(path: str, spec: ParamSpec) -> str:
     if isinstance(spec, str):
         return f"{path}={spec}"
     start, end, step = (float(x) for x in spec)
-    return f"{path}={start!r}..{end!r}:{step!r}"
+    return f"{path}={_ron_float(start)}..{_ron_float(end)}:{_ron_float(step)}"
 
 
 def sweep(

@@ -17,6 +17,11 @@ class ScenarioError(SoarError):
 class OutputError(SoarError):
     """An output file or folder could not be written."""
 
+class InternalError(ScenarioError):
+    """A Rust panic inside soar, caught: a bug, not bad input (never a PanicException)."""
+
+def _panic_for_test(message: str) -> None: ...
+
 Column = Union[npt.NDArray[np.float64], List[str]]
 
 class Scenario:

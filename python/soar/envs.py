@@ -35,12 +35,22 @@ plus ``energy_weight`` × the energy term. ``termination_reward`` is added on th
 (``stop.wingtip_contact``), airspeed below ``stop.stall_speed_factor`` × the 1-g stall speed for
 longer than ``stop.stall_duration_s``, load factor above ``stop.max_load_factor``, airspeed above
 ``stop.max_airspeed_mps`` or a non-finite state; ``info["termination"]`` names it.
-**Truncation** at ``time_limit_s`` (default: the scenario's ``duration_s``).
+**Truncation** at ``time_limit_s`` (default: the scenario's ``duration_s``). Once an episode
+has terminated or been truncated, ``step`` raises :class:`EpisodeEndedError` (a ``RuntimeError``)
+until ``reset``: the aircraft is not flown on underground or past its limit.
+
+**Actions** must be finite: a NaN or infinite entry raises ``ValueError`` (nothing is flown);
+finite values outside [-1, 1] are clipped to it.
 
 **Randomness**: ``reset(seed=...)`` restarts the Rust random stream that draws the randomised
 start (``randomize_height_m``, ``randomize_airspeed_mps``, ``randomize_heading_deg``: uniform
 half-widths) and reseeds a scenario's ``Dryden`` turbulence; the same seed and actions give the
-same observations bit for bit.
+same observations bit for bit. The half-widths are checked when the environment is built,
+against the scenario's start: the lowest start must be above the floor
+(``stop.ground_height_m``), the slowest above 0 m/s and the fastest at most
+``stop.max_airspeed_mps``, and every extreme start must be flyable (trim, for the 6-DoF model);
+otherwise the constructor raises ``soar.ScenarioError`` naming the argument, so that no seed's
+``reset`` fails.
 
 Every observation entry is clipped to the bounds of ``observation_space`` (airspeed 0 to the
 scenario's ``stop.max_airspeed_mps``, angles ±π, height −1 km to 20 km, load factor ±100, wind
@@ -71,6 +81,7 @@ except ImportError as error:  # pragma: no cover - the message is the point
 
 __all__ = [
     "CycleExpert",
+    "EpisodeEndedError",
     "DynamicSoaring6DoFEnv",
     "DynamicSoaringEnv",
     "DynamicSoaringVectorEnv",
@@ -139,6 +150,30 @@ def _core(
     )
 
 
+class EpisodeEndedError(RuntimeError):
+    """``step`` was called after the episode terminated or was truncated: call ``reset``."""
+
+
+def _finite_action(action: Any, shape: Tuple[int, ...]) -> np.ndarray:
+    """The action as contiguous float64 of ``shape``, refusing NaN and infinities (ValueError
+    naming the entries); finite values are clipped to [-1, 1] by the core."""
+    array = np.ascontiguousarray(action, dtype=np.float64)
+    try:
+        array = array.reshape(shape)
+    except ValueError as error:
+        raise ValueError(
+            f"expected an action of shape {shape}, found one of shape {array.shape}"
+        ) from error
+    bad = ~np.isfinite(array)
+    if bad.any():
+        where = [tuple(int(i) for i in index) for index in np.argwhere(bad)]
+        raise ValueError(
+            f"expected finite action values in [-1, 1] (out-of-range finite values are "
+            f"clipped), found {array[bad].tolist()} at {where if len(shape) > 1 else [w[0] for w in where]}"
+        )
+    return array
+
+
 def _spaces(core: "_soar.PointMassEnvCore") -> Tuple[spaces.Box, spaces.Box]:
     _, action_len, *_ = core.describe()
     low, high = core.observation_bounds()
@@ -205,6 +240,7 @@ class DynamicSoaringEnv(gym.Env):
         self.observation_space, self.action_space = _spaces(self.core)
         self.render_mode = render_mode
         self._seeded = False
+        self._ended: Optional[str] = None
 
     def _info(self, termination: Optional[str]) -> Dict[str, Any]:
         return {
@@ -222,11 +258,27 @@ class DynamicSoaringEnv(gym.Env):
             seed = int(self.np_random.integers(0, 2**63))
         self._seeded = True
         observation = self.core.reset(None if seed is None else int(seed) % 2**64)
+        self._ended = None
         return observation, self._info(None)
 
     def step(self, action: Any) -> Tuple[np.ndarray, float, bool, bool, Dict[str, Any]]:
-        action = np.ascontiguousarray(action, dtype=np.float64).reshape(-1)
+        """One control step (see the module docs).
+
+        Raises:
+            ValueError: An action entry is NaN or infinite, or the action has the wrong size.
+            EpisodeEndedError: The episode has ended (terminated or truncated); call ``reset``.
+        """
+        if self._ended is not None:
+            raise EpisodeEndedError(
+                f"the episode ended ({self._ended}) at t = {self.core.time_s:g} s: "
+                "call reset() before step()"
+            )
+        action = _finite_action(action, (self.action_space.shape[0],))
         observation, reward, terminated, truncated, termination = self.core.step(action)
+        if terminated:
+            self._ended = f"terminated: {termination}"
+        elif truncated:
+            self._ended = "truncated at the time limit"
         return observation, reward, terminated, truncated, self._info(termination)
 
 
@@ -286,7 +338,7 @@ class DynamicSoaringVectorEnv(VectorEnv):
     def step(
         self, actions: Any
     ) -> Tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, Dict[str, Any]]:
-        actions = np.ascontiguousarray(actions, dtype=np.float64).reshape(self.num_envs, -1)
+        actions = _finite_action(actions, (self.num_envs, self.single_action_space.shape[0]))
         observations, rewards, terminated, truncated = self.core.step(actions)
         return observations, rewards, terminated, truncated, {}
 

@@ -154,16 +154,25 @@ impl EnvConfig {
                 return Err(invalid(loaded, field, "expected a finite number > 0"));
             }
         }
+        // Named as the Python constructor's arguments (the heading in degrees, as given).
         let non_negative = [
             ("randomize_height_m", self.randomize_height_m),
             ("randomize_airspeed_mps", self.randomize_airspeed_mps),
-            ("randomize_heading_rad", self.randomize_heading_rad),
+            (
+                "randomize_heading_deg",
+                self.randomize_heading_rad.to_degrees(),
+            ),
         ];
         for (field, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
-                return Err(invalid(loaded, field, "expected a finite number >= 0"));
+                return Err(invalid(
+                    loaded,
+                    field,
+                    &format!("expected a finite half-width >= 0, found {value}"),
+                ));
             }
         }
+        self.validate_randomisation(loaded)?;
         if !self.termination_reward.is_finite() {
             return Err(invalid(
                 loaded,
@@ -184,6 +193,88 @@ impl EnvConfig {
             ));
         }
         Ok(())
+    }
+
+    /// The randomised start against the scenario's start and its limits: the lowest start above
+    /// the floor (`stop.ground_height_m`), the slowest above 0 and the fastest below
+    /// `stop.max_airspeed_mps`, so that no seed draws a start that cannot be flown or that ends
+    /// the episode before its first step.
+    fn validate_randomisation(&self, loaded: &LoadedScenario) -> Result<(), ScenarioError> {
+        let initial = &loaded.scenario.initial;
+        let stop = &loaded.scenario.stop;
+        let room_m = initial.altitude_m - stop.ground_height_m;
+        if self.randomize_height_m > 0.0 && self.randomize_height_m >= room_m {
+            return Err(invalid(
+                loaded,
+                "randomize_height_m",
+                &format!(
+                    "expected a half-width below {room_m} m (the start's initial.altitude_m {} m above the floor, stop.ground_height_m {} m), found {}: a start randomised down to {} m would begin on or below the ground",
+                    initial.altitude_m,
+                    stop.ground_height_m,
+                    self.randomize_height_m,
+                    initial.altitude_m - self.randomize_height_m
+                ),
+            ));
+        }
+        let v = initial.airspeed_mps;
+        let dv = self.randomize_airspeed_mps;
+        if dv > 0.0 && dv >= v {
+            return Err(invalid(
+                loaded,
+                "randomize_airspeed_mps",
+                &format!(
+                    "expected a half-width below the start's initial.airspeed_mps, {v} m/s, found {dv}: a start randomised down to {} m/s cannot fly",
+                    v - dv
+                ),
+            ));
+        }
+        if dv > 0.0 && v + dv > stop.max_airspeed_mps {
+            return Err(invalid(
+                loaded,
+                "randomize_airspeed_mps",
+                &format!(
+                    "expected a half-width of at most {} m/s (the start's initial.airspeed_mps {v} m/s below stop.max_airspeed_mps {} m/s), found {dv}: a start randomised up to {} m/s would end the episode at once",
+                    stop.max_airspeed_mps - v,
+                    stop.max_airspeed_mps,
+                    v + dv
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The extreme randomised starts (each half-width at both signs, the others at 0, then
+    /// every corner) as (dh, dv, dψ) offsets, each with the arguments that set it.
+    pub(crate) fn extreme_starts(&self) -> Vec<((f64, f64, f64), &'static str)> {
+        let (h, v, psi) = (
+            self.randomize_height_m,
+            self.randomize_airspeed_mps,
+            self.randomize_heading_rad,
+        );
+        let mut out = Vec::new();
+        for s in [-1.0, 1.0] {
+            out.push(((0.0, s * v, 0.0), "randomize_airspeed_mps"));
+            out.push(((s * h, 0.0, 0.0), "randomize_height_m"));
+            out.push(((0.0, 0.0, s * psi), "randomize_heading_deg"));
+        }
+        for sh in [-1.0, 1.0] {
+            for sv in [-1.0, 1.0] {
+                for sp in [-1.0, 1.0] {
+                    out.push((
+                        (sh * h, sv * v, sp * psi),
+                        "randomize_height_m, randomize_airspeed_mps, randomize_heading_deg",
+                    ));
+                }
+            }
+        }
+        // Each distinct non-zero offset once (none without randomisation).
+        let mut distinct: Vec<((f64, f64, f64), &'static str)> = Vec::new();
+        for (offset, fields) in out {
+            if offset != (0.0, 0.0, 0.0) && !distinct.iter().any(|(o, _)| *o == offset) {
+                distinct.push((offset, fields));
+            }
+        }
+        distinct
     }
 
     /// Bounds of each observation entry (the observation is clipped to them): airspeed 0 to the
@@ -340,6 +431,20 @@ impl PointMassEnv {
             snapshot,
             loaded,
         };
+        // Every seed's start can be flown: the extremes of the randomisation are checked here,
+        // so that reset never fails for some seeds.
+        for ((dh, dv, dpsi), fields) in env.config.extreme_starts() {
+            start_state(&env.loaded, dh, dv, dpsi).map_err(|e| {
+                invalid(
+                    &env.loaded,
+                    fields,
+                    &format!(
+                        "a randomisation whose extreme start (height {dh:+} m, airspeed {dv:+} m/s, heading {:+} deg from the scenario's) can be flown; it cannot: {e}",
+                        dpsi.to_degrees()
+                    ),
+                )
+            })?;
+        }
         env.reset(Some(0))?;
         Ok(env)
     }
@@ -872,5 +977,73 @@ mod tests {
         single.observe(&mut obs_single);
         assert_eq!((reward[0], term[0], trunc[0]), (0.0, false, false));
         assert_eq!(obs_single, obs_vector);
+    }
+
+    fn refused(config: EnvConfig, loaded: LoadedScenario) -> String {
+        match PointMassEnv::new(loaded, config) {
+            Ok(_) => panic!("accepted"),
+            Err(e) => e.to_string(),
+        }
+    }
+
+    /// Sachs' start is 20 m up over a 1.5-m floor: a height randomisation of 18.5 m or more
+    /// would start some seeds on the ground, and is refused at construction naming the
+    /// constructor's argument; 18 m is flown from every seed.
+    #[test]
+    fn a_start_randomised_below_the_floor_is_refused() {
+        let loaded = sachs(&[]);
+        let with = |h: f64| EnvConfig {
+            randomize_height_m: h,
+            ..EnvConfig::for_scenario(&loaded)
+        };
+        let message = refused(with(18.5), loaded.clone());
+        assert!(
+            message.contains("randomize_height_m") && message.contains("stop.ground_height_m"),
+            "{message}"
+        );
+        let mut env = PointMassEnv::new(loaded.clone(), with(18.0)).unwrap();
+        for seed in 0..200 {
+            env.reset(Some(seed)).unwrap();
+            assert!(height_m(&env.state().position_ned_m) > 1.5);
+        }
+    }
+
+    /// An airspeed half-width of the start's airspeed or more (or one past the maximum
+    /// airspeed) is refused naming `randomize_airspeed_mps`, not `initial` in some reset.
+    #[test]
+    fn an_airspeed_randomisation_too_wide_for_the_start_is_refused() {
+        let loaded = sachs(&[]);
+        let with = |v: f64| EnvConfig {
+            randomize_airspeed_mps: v,
+            ..EnvConfig::for_scenario(&loaded)
+        };
+        for v in [16.0, 40.0, 1e9] {
+            let message = refused(with(v), loaded.clone());
+            assert!(
+                message.contains("randomize_airspeed_mps") && !message.contains("field `initial`"),
+                "{v}: {message}"
+            );
+        }
+        assert!(PointMassEnv::new(loaded.clone(), with(15.0)).is_ok());
+    }
+
+    /// The heading's half-width is named as the Python argument, in degrees.
+    #[test]
+    fn a_bad_heading_randomisation_names_the_argument_in_degrees() {
+        let loaded = sachs(&[]);
+        for bad in [-0.5, f64::NAN, f64::INFINITY] {
+            let config = EnvConfig {
+                randomize_heading_rad: bad,
+                ..EnvConfig::for_scenario(&loaded)
+            };
+            let message = refused(config, loaded.clone());
+            assert!(message.contains("randomize_heading_deg"), "{message}");
+        }
+        let config = EnvConfig {
+            randomize_heading_rad: -(10f64.to_radians()),
+            ..EnvConfig::for_scenario(&loaded)
+        };
+        let message = refused(config, loaded);
+        assert!(message.contains("found -10"), "{message}");
     }
 }

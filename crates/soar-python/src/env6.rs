@@ -102,6 +102,20 @@ impl SixDofEnv {
             model,
             loaded,
         };
+        // Every seed's start trims: the extremes of the randomisation are checked here, so that
+        // reset never fails for some seeds.
+        for ((dh, dv, dpsi), fields) in env.config.extreme_starts() {
+            glide_trim(&env.loaded, &env.model, &env.wind, dh, dv, dpsi).map_err(|e| {
+                invalid(
+                    &env.loaded,
+                    fields,
+                    &format!(
+                        "a randomisation whose extreme start (height {dh:+} m, airspeed {dv:+} m/s, heading {:+} deg from the scenario's) trims in a glide; it does not: {e}",
+                        dpsi.to_degrees()
+                    ),
+                )
+            })?;
+        }
         env.reset(Some(0))?;
         Ok(env)
     }

@@ -28,6 +28,38 @@ create_exception!(
     "An output file or folder could not be written."
 );
 
+create_exception!(
+    soar,
+    InternalError,
+    ScenarioError,
+    "A failure inside soar, not in the input: a Rust panic, caught and raised as this subclass of ScenarioError (never a PanicException). A bug: please report it with the input."
+);
+
+/// Runs `f`, turning a Rust panic into [`InternalError`] (a `soar.ScenarioError`) instead of
+/// pyo3's `PanicException`: every entry point of the module runs inside it. A panic inside
+/// `py.detach` or a rayon worker unwinds to here too.
+pub(crate) fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(f)) {
+        Ok(result) => result,
+        Err(payload) => {
+            let text = payload
+                .downcast_ref::<&str>()
+                .map(|s| (*s).to_owned())
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "(no message)".to_owned());
+            Err(InternalError::new_err(format!(
+                "internal error (a bug in soar, not in the input; please report it with the input): {text}"
+            )))
+        }
+    }
+}
+
+/// Panics with `message` inside [`guard`]: the test of the panic path (python/tests), private.
+#[pyfunction]
+fn _panic_for_test(message: String) -> PyResult<()> {
+    guard(|| -> PyResult<()> { panic!("{message}") })
+}
+
 /// The CLI's report of an error: its message and each cause not already contained in it
 /// (crates/soar/src/commands/mod.rs `error_report`, without the `soar: ` prefix).
 fn message(error: &dyn std::error::Error) -> String {
@@ -129,24 +161,26 @@ impl Scenario {
 #[pyfunction]
 #[pyo3(signature = (path, set = Vec::new()))]
 fn load(py: Python<'_>, path: PathBuf, set: Vec<String>) -> PyResult<Scenario> {
-    let overrides = parse_overrides(&set)?;
-    let loaded = py
-        .detach(|| soar_scenario::load_scenario(&path, &overrides))
-        .map_err(|e| to_py(&e))?;
-    Ok(Scenario {
-        loaded,
-        overrides: set,
+    guard(|| {
+        let overrides = parse_overrides(&set)?;
+        let loaded = py
+            .detach(|| soar_scenario::load_scenario(&path, &overrides))
+            .map_err(|e| to_py(&e))?;
+        Ok(Scenario {
+            loaded,
+            overrides: set,
+        })
     })
 }
 
 /// `soar check FILE`: `("scenario" | "airframe", name)`.
 #[pyfunction]
 fn check(py: Python<'_>, path: PathBuf) -> PyResult<(&'static str, String)> {
-    match py.detach(|| soar_scenario::check_file(&path)) {
+    guard(|| match py.detach(|| soar_scenario::check_file(&path)) {
         Ok(CheckedFile::Scenario(name)) => Ok(("scenario", name)),
         Ok(CheckedFile::Airframe(name)) => Ok(("airframe", name)),
         Err(error) => Err(to_py(&error)),
-    }
+    })
 }
 
 /// Splits CSV text into its header and columns: a column whose every cell parses as a number
@@ -180,17 +214,19 @@ fn run<'py>(
     scenario: &Scenario,
     duration_s: Option<f64>,
 ) -> PyResult<(String, Bound<'py, PyDict>)> {
-    let options = RunOptions { duration_s };
-    let (json, csv) = py
-        .detach(|| {
-            soar_scenario::run(&scenario.loaded, &options).map(|result| {
-                let json =
-                    serde_json::to_string_pretty(&result.summary).expect("summary is plain data");
-                (json, trajectory_csv(&result.trajectory))
+    guard(|| {
+        let options = RunOptions { duration_s };
+        let (json, csv) = py
+            .detach(|| {
+                soar_scenario::run(&scenario.loaded, &options).map(|result| {
+                    let json = serde_json::to_string_pretty(&result.summary)
+                        .expect("summary is plain data");
+                    (json, trajectory_csv(&result.trajectory))
+                })
             })
-        })
-        .map_err(|e| to_py(&e))?;
-    Ok((json, csv_columns(py, &csv)?))
+            .map_err(|e| to_py(&e))?;
+        Ok((json, csv_columns(py, &csv)?))
+    })
 }
 
 /// `soar sweep FILE --param … --out DIR`: soar-research's parallel sweep with the GIL released;
@@ -202,6 +238,17 @@ fn sweep<'py>(
     path: PathBuf,
     params: Vec<String>,
     out: PathBuf,
+    jobs: Option<usize>,
+    duration_s: Option<f64>,
+) -> PyResult<(PathBuf, Bound<'py, PyDict>)> {
+    guard(|| sweep_inner(py, &path, &params, &out, jobs, duration_s))
+}
+
+fn sweep_inner<'py>(
+    py: Python<'py>,
+    path: &std::path::Path,
+    params: &[String],
+    out: &std::path::Path,
     jobs: Option<usize>,
     duration_s: Option<f64>,
 ) -> PyResult<(PathBuf, Bound<'py, PyDict>)> {
@@ -217,7 +264,7 @@ fn sweep<'py>(
         ..SweepOptions::default()
     };
     let report = py
-        .detach(|| soar_research::sweep::sweep(&path, &plan, &options, &out, &|_, _| {}))
+        .detach(|| soar_research::sweep::sweep(path, &plan, &options, out, &|_, _| {}))
         .map_err(|e| to_py(&e))?;
     let text = std::fs::read_to_string(&report.results).map_err(|source| {
         to_py(&RustError::Read {
@@ -233,6 +280,8 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("SoarError", py.get_type::<SoarError>())?;
     m.add("ScenarioError", py.get_type::<ScenarioError>())?;
     m.add("OutputError", py.get_type::<OutputError>())?;
+    m.add("InternalError", py.get_type::<InternalError>())?;
+    m.add_function(wrap_pyfunction!(_panic_for_test, m)?)?;
     m.add_class::<Scenario>()?;
     m.add_function(wrap_pyfunction!(load, m)?)?;
     m.add_function(wrap_pyfunction!(check, m)?)?;

@@ -16,7 +16,7 @@ use soar_scenario::schema::ModelSpec;
 
 use crate::env::{ACTION_LEN, EnvConfig, PointMassEnv, Reward, VecPointMassEnv};
 use crate::env6::{SIX_DOF_SUBSTEP_S, SixDofEnv};
-use crate::py_api::{Scenario, to_py};
+use crate::py_api::{Scenario, guard, to_py};
 
 /// The settings a Python caller gives, with the scenario's defaults for the rest.
 // tidy: one keyword argument per setting, as the Python constructor takes them
@@ -108,20 +108,23 @@ impl PointMassEnvCore {
         observe_wind: bool,
         randomize: (f64, f64, f64),
     ) -> PyResult<Self> {
-        let config = config(
-            scenario,
-            control_step_s,
-            substep_s,
-            time_limit_s,
-            reward,
-            progress_bearing_deg,
-            energy_weight,
-            termination_reward,
-            observe_wind,
-            randomize,
-        )?;
-        let inner = PointMassEnv::new(scenario.loaded.clone(), config).map_err(|e| to_py(&e))?;
-        Ok(Self { inner })
+        guard(|| {
+            let config = config(
+                scenario,
+                control_step_s,
+                substep_s,
+                time_limit_s,
+                reward,
+                progress_bearing_deg,
+                energy_weight,
+                termination_reward,
+                observe_wind,
+                randomize,
+            )?;
+            let inner =
+                PointMassEnv::new(scenario.loaded.clone(), config).map_err(|e| to_py(&e))?;
+            Ok(Self { inner })
+        })
     }
 
     /// `(observation_len, action_len, cl_min, cl_max, control_step_s, time_limit_s)`.
@@ -142,8 +145,10 @@ impl PointMassEnvCore {
         py: Python<'py>,
         seed: Option<u64>,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        self.inner.reset(seed).map_err(|e| to_py(&e))?;
-        Ok(observation(py, &self.inner))
+        guard(|| {
+            self.inner.reset(seed).map_err(|e| to_py(&e))?;
+            Ok(observation(py, &self.inner))
+        })
     }
 
     /// One control step: `(observation, reward, terminated, truncated, termination)`.
@@ -166,7 +171,7 @@ impl PointMassEnvCore {
                 a.len()
             )));
         }
-        let outcome = self.inner.step([a[0], a[1]]);
+        let outcome = guard(|| Ok(self.inner.step([a[0], a[1]])))?;
         Ok((
             observation(py, &self.inner),
             outcome.reward,
@@ -236,10 +241,12 @@ impl VecPointMassEnvCore {
         py: Python<'py>,
         seed: Option<u64>,
     ) -> PyResult<Bound<'py, PyArray2<f32>>> {
-        self.inner.reset(seed).map_err(|e| to_py(&e))?;
-        let mut out = vec![0f32; self.inner.len() * self.observation_len];
-        self.inner.observe(&mut out);
-        PyArray1::from_vec(py, out).reshape([self.inner.len(), self.observation_len])
+        guard(|| {
+            self.inner.reset(seed).map_err(|e| to_py(&e))?;
+            let mut out = vec![0f32; self.inner.len() * self.observation_len];
+            self.inner.observe(&mut out);
+            PyArray1::from_vec(py, out).reshape([self.inner.len(), self.observation_len])
+        })
     }
 
     /// Steps every aircraft with its row of `actions` (N × 2), the GIL released; returns
@@ -268,15 +275,18 @@ impl VecPointMassEnvCore {
         let mut terminated = vec![false; n];
         let mut truncated = vec![false; n];
         let inner = &mut self.inner;
-        py.detach(|| {
-            inner.step(
-                actions,
-                &mut observations,
-                &mut rewards,
-                &mut terminated,
-                &mut truncated,
-            )
-        });
+        guard(|| {
+            py.detach(|| {
+                inner.step(
+                    actions,
+                    &mut observations,
+                    &mut rewards,
+                    &mut terminated,
+                    &mut truncated,
+                )
+            });
+            Ok(())
+        })?;
         Ok((
             PyArray1::from_vec(py, observations).reshape([n, self.observation_len])?,
             PyArray1::from_vec(py, rewards),
@@ -332,30 +342,32 @@ impl CycleExpert {
         top_altitude_m: Option<f64>,
         bottom_altitude_m: Option<f64>,
     ) -> PyResult<Self> {
-        let inner = &env.inner;
-        let mut spec = expert_cycle(&inner.loaded().scenario.model);
-        if let Some(top) = top_altitude_m {
-            spec.cycle.top_altitude_m = top;
-        }
-        if let Some(bottom) = bottom_altitude_m {
-            spec.cycle.bottom_altitude_m = bottom;
-        }
-        let context = BuildContext {
-            stall_speed_mps: Some(inner.stall_speed_mps()),
-            point_mass: Some(PointMassAirframe::of_model(inner.model())),
-            ..BuildContext::default()
-        };
-        let controller = PointMassControllerSpec::DynamicSoaring(Box::new(spec))
-            .build(&context)
-            .map_err(|e| {
-                to_py(&RustError::invalid(
-                    &inner.loaded().path,
-                    "model.controller",
-                    e.to_string(),
-                ))
-            })?;
-        Ok(Self {
-            controller: Mutex::new(controller),
+        guard(|| {
+            let inner = &env.inner;
+            let mut spec = expert_cycle(&inner.loaded().scenario.model);
+            if let Some(top) = top_altitude_m {
+                spec.cycle.top_altitude_m = top;
+            }
+            if let Some(bottom) = bottom_altitude_m {
+                spec.cycle.bottom_altitude_m = bottom;
+            }
+            let context = BuildContext {
+                stall_speed_mps: Some(inner.stall_speed_mps()),
+                point_mass: Some(PointMassAirframe::of_model(inner.model())),
+                ..BuildContext::default()
+            };
+            let controller = PointMassControllerSpec::DynamicSoaring(Box::new(spec))
+                .build(&context)
+                .map_err(|e| {
+                    to_py(&RustError::invalid(
+                        &inner.loaded().path,
+                        "model.controller",
+                        e.to_string(),
+                    ))
+                })?;
+            Ok(Self {
+                controller: Mutex::new(controller),
+            })
         })
     }
 
@@ -365,19 +377,21 @@ impl CycleExpert {
         py: Python<'py>,
         env: &PointMassEnvCore,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let env = &env.inner;
-        let observation = env.guidance_observation();
-        let mut controller = self
-            .controller
-            .lock()
-            .unwrap_or_else(std::sync::PoisonError::into_inner);
-        let action = match controller.update(&observation, env.config().control_step_s) {
-            PointMassCommand::Direct(controls) => {
-                env.action_for(controls.lift_coefficient, controls.bank_rad)
-            }
-            PointMassCommand::Scheduled { .. } => [0.0; ACTION_LEN],
-        };
-        Ok(PyArray1::from_vec(py, action.to_vec()))
+        guard(|| {
+            let env = &env.inner;
+            let observation = env.guidance_observation();
+            let mut controller = self
+                .controller
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            let action = match controller.update(&observation, env.config().control_step_s) {
+                PointMassCommand::Direct(controls) => {
+                    env.action_for(controls.lift_coefficient, controls.bank_rad)
+                }
+                PointMassCommand::Scheduled { .. } => [0.0; ACTION_LEN],
+            };
+            Ok(PyArray1::from_vec(py, action.to_vec()))
+        })
     }
 
     /// The cycle's phase, as trajectory.csv's `phase` column names it.
@@ -424,20 +438,22 @@ impl SixDofEnvCore {
         observe_wind: bool,
         randomize: (f64, f64, f64),
     ) -> PyResult<Self> {
-        let config = config(
-            scenario,
-            control_step_s,
-            Some(substep_s.unwrap_or(SIX_DOF_SUBSTEP_S)),
-            time_limit_s,
-            reward,
-            progress_bearing_deg,
-            energy_weight,
-            termination_reward,
-            observe_wind,
-            randomize,
-        )?;
-        let inner = SixDofEnv::new(scenario.loaded.clone(), config).map_err(|e| to_py(&e))?;
-        Ok(Self { inner })
+        guard(|| {
+            let config = config(
+                scenario,
+                control_step_s,
+                Some(substep_s.unwrap_or(SIX_DOF_SUBSTEP_S)),
+                time_limit_s,
+                reward,
+                progress_bearing_deg,
+                energy_weight,
+                termination_reward,
+                observe_wind,
+                randomize,
+            )?;
+            let inner = SixDofEnv::new(scenario.loaded.clone(), config).map_err(|e| to_py(&e))?;
+            Ok(Self { inner })
+        })
     }
 
     /// `(observation_len, action_len, 0, 0, control_step_s, time_limit_s)`.
@@ -466,10 +482,12 @@ impl SixDofEnvCore {
         py: Python<'py>,
         seed: Option<u64>,
     ) -> PyResult<Bound<'py, PyArray1<f32>>> {
-        self.inner.reset(seed).map_err(|e| to_py(&e))?;
-        let mut out = vec![0f32; self.inner.config().observation_len()];
-        self.inner.observe(&mut out);
-        Ok(PyArray1::from_vec(py, out))
+        guard(|| {
+            self.inner.reset(seed).map_err(|e| to_py(&e))?;
+            let mut out = vec![0f32; self.inner.config().observation_len()];
+            self.inner.observe(&mut out);
+            Ok(PyArray1::from_vec(py, out))
+        })
     }
 
     /// One control step: `(observation, reward, terminated, truncated, termination)`.
@@ -492,7 +510,7 @@ impl SixDofEnvCore {
                 a.len()
             )));
         }
-        let outcome = self.inner.step([a[0], a[1]]);
+        let outcome = guard(|| Ok(self.inner.step([a[0], a[1]])))?;
         let mut out = vec![0f32; self.inner.config().observation_len()];
         self.inner.observe(&mut out);
         Ok((
