@@ -196,7 +196,7 @@ pub fn min_wind(
         return Err(bad(
             "--tol",
             &format!(
-                "{} is below the spacing of floating-point numbers at the bracket {}..{} \
+                "{:?} is below the spacing of floating-point numbers at the bracket {:?}..{:?} \
                  ({spacing:e}), so the bisection could never narrow the bracket to it; expected a \
                  --tol of at least {spacing:e}",
                 options.tol, options.lo, options.hi

@@ -43,13 +43,17 @@ pub struct ProfileRow {
     pub shear_per_s: f64,
 }
 
+/// Most heights one table holds (assumed: a million rows, about 100 MB of CSV, resolve any
+/// profile to a millimetre over a kilometre).
+pub const MAX_HEIGHTS: usize = 1_000_000;
+
 /// Parses `A..B:STEP` (heights, m) into the heights, B included.
 ///
 /// Every wind model is defined from the ground up (the logarithmic and power laws go linearly to
 /// zero below their floor), so the ground itself may be sampled.
 ///
 /// # Errors
-/// A malformed range, or a height below the ground.
+/// A malformed range, a height below the ground, or more than [`MAX_HEIGHTS`] heights.
 pub fn parse_altitudes(text: &str) -> Result<Vec<f64>, ScenarioError> {
     let range: ParamRange = format!("altitudes={text}").parse().map_err(|_| {
         ScenarioError::invalid(
@@ -63,6 +67,14 @@ pub fn parse_altitudes(text: &str) -> Result<Vec<f64>, ScenarioError> {
             "--altitudes",
             text,
             "expected heights ≥ 0 m (heights above the ground; the wind is not defined below it)",
+        ));
+    }
+    let count = ((range.end - range.start) / range.step).floor() + 1.0;
+    if count > MAX_HEIGHTS as f64 {
+        return Err(ScenarioError::invalid(
+            "--altitudes",
+            text,
+            format!("expected at most {MAX_HEIGHTS} heights, found {count:.0}; use a larger STEP"),
         ));
     }
     Ok(range.values())

@@ -365,78 +365,78 @@ impl SweepManifest {
                 other.scenario_hash
             ));
         }
-        let ranges = |m: &Self| {
-            m.plan
-                .params
-                .iter()
-                .map(|p| format!("{}={:?}..{:?}:{:?}", p.path, p.start, p.end, p.step))
-                .collect::<Vec<_>>()
-                .join(" ")
+        let range = |p: &ParamRange| {
+            format!(
+                "{}={}..{}:{}",
+                p.path,
+                exact(p.start),
+                exact(p.end),
+                exact(p.step)
+            )
         };
+        let same = |a: f64, b: f64| a.to_bits() == b.to_bits();
         let (mine, theirs) = (&self.plan, &other.plan);
-        if mine.params.len() != theirs.params.len() {
+        let params: Vec<String> = (0..mine.params.len().max(theirs.params.len()))
+            .filter_map(|i| match (mine.params.get(i), theirs.params.get(i)) {
+                (Some(a), Some(b))
+                    if a.path == b.path
+                        && same(a.start, b.start)
+                        && same(a.end, b.end)
+                        && same(a.step, b.step) =>
+                {
+                    None
+                }
+                (a, b) => {
+                    let show = |p: Option<&ParamRange>| p.map_or("none".to_owned(), range);
+                    Some(format!(
+                        "`plan.params[{i}]`: {} against {}",
+                        show(a),
+                        show(b)
+                    ))
+                }
+            })
+            .collect();
+        if !params.is_empty() {
             differences.push(format!(
-                "`plan.params`: the parameters differ ({} against {})",
-                ranges(self),
-                ranges(other)
+                "`plan`: the parameters differ ({})",
+                params.join(", ")
             ));
         } else {
-            for (i, (a, b)) in mine.params.iter().zip(&theirs.params).enumerate() {
-                if a.path != b.path {
-                    differences.push(format!(
-                        "`plan.params[{i}].path`: the parameters differ (`{}` against `{}`)",
-                        a.path, b.path
-                    ));
-                }
-                for (key, x, y) in [
-                    ("start", a.start, b.start),
-                    ("end", a.end, b.end),
-                    ("step", a.step, b.step),
-                ] {
-                    if x.to_bits() != y.to_bits() {
-                        differences.push(format!(
-                            "`plan.params[{i}].{key}` of {}: the parameters differ ({x:?} against \
-                             {y:?}; {} against {})",
-                            a.path,
-                            ranges(self),
-                            ranges(other)
-                        ));
-                    }
-                }
+            // The same parameters: a manifest whose values or count do not follow from them.
+            let values =
+                mine.values
+                    .iter()
+                    .zip(&theirs.values)
+                    .enumerate()
+                    .find_map(|(i, (a, b))| {
+                        (0..a.len().max(b.len()))
+                            .find(|&j| {
+                                a.get(j).map(|v| v.to_bits()) != b.get(j).map(|v| v.to_bits())
+                            })
+                            .map(|j| {
+                                let show =
+                                    |v: Option<&f64>| v.map_or("none".to_owned(), |v| exact(*v));
+                                format!(
+                                    "`plan.values[{i}][{j}]`: {} against {}",
+                                    show(a.get(j)),
+                                    show(b.get(j))
+                                )
+                            })
+                    });
+            if let Some(values) = values {
+                differences.push(format!("`plan`: the parameter values differ ({values})"));
             }
-        }
-        if mine.values.len() == theirs.values.len() {
-            for (i, (a, b)) in mine.values.iter().zip(&theirs.values).enumerate() {
-                if let Some(j) = (0..a.len().max(b.len()))
-                    .find(|&j| a.get(j).map(|v| v.to_bits()) != b.get(j).map(|v| v.to_bits()))
-                {
-                    let show = |v: Option<&f64>| v.map_or("none".to_owned(), |v| format!("{v:?}"));
-                    differences.push(format!(
-                        "`plan.values[{i}][{j}]`: the parameter values differ ({} against {}; {} \
-                         against {} values)",
-                        show(a.get(j)),
-                        show(b.get(j)),
-                        a.len(),
-                        b.len()
-                    ));
-                }
+            if mine.case_count != theirs.case_count {
+                differences.push(format!(
+                    "`plan`: the case count differs (`plan.case_count`: {} against {})",
+                    mine.case_count, theirs.case_count
+                ));
             }
-        } else if mine.params.len() == theirs.params.len() {
-            differences.push(format!(
-                "`plan.values`: {} value lists against {}",
-                mine.values.len(),
-                theirs.values.len()
-            ));
-        }
-        if mine.case_count != theirs.case_count {
-            differences.push(format!(
-                "`plan.case_count`: {} cases against {}",
-                mine.case_count, theirs.case_count
-            ));
         }
         if self.duration_s.map(f64::to_bits) != other.duration_s.map(f64::to_bits) {
-            let show =
-                |d: Option<f64>| d.map_or("the scenario's".to_owned(), |d| format!("{d:?} s"));
+            let show = |d: Option<f64>| {
+                d.map_or("the scenario's".to_owned(), |d| format!("{} s", exact(d)))
+            };
             differences.push(format!(
                 "`duration_s`: the duration differs ({} against {})",
                 show(self.duration_s),
@@ -470,6 +470,18 @@ impl SweepManifest {
             ));
         }
         (!problems.is_empty()).then(|| problems.join("; "))
+    }
+}
+
+/// A number in full precision, as short as that allows (Rust's shortest round-trip form; in
+/// exponent form when that is shorter than a long run of zeros): two different numbers never
+/// print alike.
+fn exact(value: f64) -> String {
+    let plain = format!("{value}");
+    if plain.len() > 21 {
+        format!("{value:e}")
+    } else {
+        plain
     }
 }
 
@@ -535,9 +547,10 @@ pub struct SweepReport {
     pub ran: usize,
     /// Cases skipped because an earlier run had finished them.
     pub resumed: usize,
-    /// Cases whose scenario could not be built (their row holds the error).
+    /// Cases of this shard whose scenario could not be built (their row holds the error), run
+    /// now or resumed.
     pub failed: usize,
-    /// The lowest-numbered case run now that could not be built, with its error.
+    /// The lowest-numbered case of this shard that could not be built, with its error.
     pub first_error: Option<(usize, String)>,
     /// The assembled `results.csv`.
     pub results: PathBuf,
@@ -645,6 +658,13 @@ fn check_case_text<'t>(
         }
     }
     Ok(row)
+}
+
+/// The message of a checked row whose case could not be built, or `None` for a case that ran.
+fn row_error(plan: &SweepPlan, row: &str) -> Option<String> {
+    let cells = csv_cells(row)?;
+    (cells.get(1 + plan.params.len()).map(String::as_str) == Some("error"))
+        .then(|| cells.last().cloned().unwrap_or_default())
 }
 
 /// The cells of one CSV row as the sweep writes it (a quoted cell with doubled quotes, which only
@@ -770,8 +790,14 @@ pub fn sweep(
         duration_s: options.duration_s,
     };
     let done = AtomicUsize::new(resumed);
-    let failed = AtomicUsize::new(0);
-    let first_error: Mutex<Option<(usize, String)>> = Mutex::new(None);
+    // A resumed case that could not be built counts as one now: a rerun of a sweep whose every
+    // case fails must not pass for a success.
+    let resumed_errors: Vec<(usize, String)> = rows
+        .iter()
+        .filter_map(|(&k, row)| row_error(plan, row).map(|message| (k, message)))
+        .collect();
+    let failed = AtomicUsize::new(resumed_errors.len());
+    let first_error: Mutex<Option<(usize, String)>> = Mutex::new(resumed_errors.into_iter().next());
     let total = owned.len();
     let run_case = |k: usize| -> Result<(usize, String), ScenarioError> {
         let result = load_scenario_str(&text, scenario_path, &plan.case_overrides(k))
@@ -1155,28 +1181,32 @@ mod tests {
         let mut b = a.clone();
         b.plan.values[0][2] = 0.30000000000000004;
         let text = a.difference(&b).unwrap();
-        assert!(
-            text.contains("`plan.values[0][2]`")
-                && text.contains("(0.3 against 0.30000000000000004"),
-            "{text}"
+        assert_eq!(
+            text,
+            "`plan`: the parameter values differ (`plan.values[0][2]`: 0.3 against \
+             0.30000000000000004)"
         );
         let c = manifest(&["a=0.1..0.30000000000000004:0.1"], Some(5.000000000000001));
         let text = a.difference(&c).unwrap();
-        assert!(
-            text.contains(
-                "`plan.params[0].end` of a: the parameters differ (0.3 against 0.30000000000000004"
-            ),
-            "{text}"
+        assert_eq!(
+            text,
+            "`plan`: the parameters differ (`plan.params[0]`: a=0.1..0.3:0.1 against \
+             a=0.1..0.30000000000000004:0.1); `duration_s`: the duration differs (5 s against \
+             5.000000000000001 s)"
         );
-        assert!(
-            text.contains("(5.0 s against 5.000000000000001 s)"),
-            "{text}"
-        );
-        let d = manifest(&["a=0.1..0.3:0.1", "b=1"], None);
+        let d = manifest(&["a=0.1..0.3:0.1", "b=1e-300"], None);
         let text = a.difference(&d).unwrap();
         assert!(
-            text.contains("`plan.params`: the parameters differ") && !text.contains("case_count"),
+            text.contains("(`plan.params[1]`: none against b=1e-300..1e-300:1)")
+                && !text.contains("case_count"),
             "{text}"
+        );
+        let mut e = a.clone();
+        e.plan.case_count = 4;
+        assert!(
+            a.difference(&e)
+                .unwrap()
+                .contains("(`plan.case_count`: 3 against 4)")
         );
         assert_eq!(a.difference(&a.clone()), None);
         // Through JSON and back, a manifest is the same sweep (floats parse exactly).

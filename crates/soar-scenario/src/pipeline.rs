@@ -133,9 +133,9 @@ fn check_run_size(
 ) -> Result<(), ScenarioError> {
     let duration_s = limits.duration_s;
     let duration = if duration_overridden {
-        format!("the run's duration {duration_s} s (set by the command: --duration)")
+        format!("the run's duration {duration_s:?} s (set by the command: --duration)")
     } else {
-        format!("duration_s = {duration_s} s")
+        format!("duration_s = {duration_s:?} s")
     };
     let period_s = crate::runner::effective_period_s(controller_period_s, integrator);
     match *integrator {
@@ -147,9 +147,10 @@ fn check_run_size(
                     path,
                     "integrator.dt_s",
                     format!(
-                        "a step of {dt_s} s is {per_period:.3e} steps per controller period of \
-                         {controller_period_s} s; expected at most \
-                         {MAX_STEPS_PER_CONTROLLER_PERIOD:.0e} steps per period, a step of at least {:.3e} s",
+                        "a step of {dt_s:?} s is {per_period:.3e} steps per controller period of \
+                         {controller_period_s:?} s; expected at most \
+                         {MAX_STEPS_PER_CONTROLLER_PERIOD:.0e} steps per period, a step of at \
+                         least {:.3e} s",
                         controller_period_s / MAX_STEPS_PER_CONTROLLER_PERIOD
                     ),
                 ));
@@ -160,7 +161,7 @@ fn check_run_size(
                     path,
                     "duration_s",
                     format!(
-                        "{duration} at integrator.dt_s = {dt_s} s is {steps:.3e} integrator \
+                        "{duration} at integrator.dt_s = {dt_s:?} s is {steps:.3e} integrator \
                          steps; a run takes at most {MAX_STEPS_PER_RUN:.0e}: shorten the run to at \
                          most {:.6e} s or lengthen the step",
                         MAX_STEPS_PER_RUN * dt_s
@@ -175,7 +176,7 @@ fn check_run_size(
                     path,
                     "duration_s",
                     format!(
-                        "{duration} at the controller's period of {period_s} s is {instants:.3e} \
+                        "{duration} at the controller's period of {period_s:?} s is {instants:.3e} \
                          controller instants; a run takes at most {MAX_STEPS_PER_RUN:.0e}: \
                          shorten the run to at most {:.6e} s",
                         MAX_STEPS_PER_RUN * period_s
@@ -191,8 +192,8 @@ fn check_run_size(
             path,
             "duration_s",
             format!(
-                "{duration} sampled every output.sample_interval_s = {} s (at least the \
-                 controller's period, {period_s} s) is {samples:.3e} trajectory samples; a run \
+                "{duration} sampled every output.sample_interval_s = {:?} s (at least the \
+                 controller's period, {period_s:?} s) is {samples:.3e} trajectory samples; a run \
                  records at most {MAX_TRAJECTORY_SAMPLES:.0e}: shorten the run or lengthen \
                  output.sample_interval_s",
                 limits.sample_interval_s

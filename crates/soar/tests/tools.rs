@@ -288,9 +288,9 @@ fn plot_writes_non_empty_png_and_svg_files() {
             "{name}.svg"
         );
     }
-    // A folder without a run is an error, not a panic.
+    // A folder without a run is an input error (exit 3), not a panic.
     let missing = soar(&["plot", &dir.join("nothing").display().to_string()]);
-    assert_eq!(missing.status.code(), Some(1), "{}", text(&missing));
+    assert_eq!(missing.status.code(), Some(3), "{}", text(&missing));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -399,4 +399,243 @@ fn periodic_closes_a_scheduled_cycle_and_prints_its_overrides() {
     let refused = soar(&["periodic", BASE, "--out", dir.to_str().unwrap()]);
     assert_eq!(refused.status.code(), Some(3), "{}", text(&refused));
     assert!(text(&refused).contains("Scheduled"), "{}", text(&refused));
+}
+
+/// Issue 32: an input file given where a folder (`--out`) is expected is a configuration error
+/// naming the option, found before any work: min-wind prints no evaluation, run writes nothing.
+#[test]
+fn an_out_that_is_a_file_is_refused_before_the_work() {
+    let dir = scratch_dir("out-is-a-file");
+    let file = dir.join("a-file");
+    std::fs::write(&file, "keep").unwrap();
+    let f = file.display().to_string();
+    let below = file.join("below").display().to_string();
+    let table = dir.join("table-folder");
+    std::fs::create_dir_all(&table).unwrap();
+    let t = table.display().to_string();
+    for args in [
+        &["run", BASE, "--out", &f][..],
+        &["run", BASE, "--out", &below][..],
+        &[
+            "sweep",
+            BASE,
+            "--param",
+            "wind.reference.speed_mps=8..9:1",
+            "--out",
+            &f,
+        ][..],
+        &["merge", &dir.display().to_string(), "--out", &f][..],
+        &[
+            "min-wind",
+            BASE,
+            "--param",
+            "wind.reference.speed_mps",
+            "--range",
+            "2..26",
+            "--out",
+            &f,
+        ][..],
+        &[
+            "periodic",
+            "scenarios/thesis-albatross-uav-log-shear.ron",
+            "--out",
+            &f,
+        ][..],
+        &["plot", &dir.display().to_string(), "--out", &f][..],
+        &["profile", BASE, "--out", &t][..],
+        &["feasibility", BASE, "--out", &t][..],
+    ] {
+        let output = soar(args);
+        let message = text(&output);
+        assert_eq!(output.status.code(), Some(3), "{args:?}: {message}");
+        assert!(message.contains("--out"), "{args:?}: {message}");
+        assert!(
+            !message.contains("sustains") && !message.contains("fails"),
+            "{message}"
+        );
+    }
+    assert_eq!(std::fs::read_to_string(&file).unwrap(), "keep");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 32: sizes and counts the input alone would make unbounded end with exit 3 and a message
+/// naming what the user typed, at once.
+#[test]
+fn hostile_sizes_and_counts_are_refused_by_name() {
+    let started = std::time::Instant::now();
+    let dir = scratch_dir("hostile-sizes");
+    let out = dir.join("out").display().to_string();
+    for (args, expected) in [
+        (
+            &["run", BASE, "--set", "duration_s=1e30", "--out", &out][..],
+            "field `duration_s`",
+        ),
+        (
+            &["run", BASE, "--set", "duration_s=1e7"][..],
+            "field `duration_s`",
+        ),
+        (
+            &["run", BASE, "--set", "integrator=Rk4(dt_s: 1e-12)"][..],
+            "field `integrator.dt_s`: a step of 1e-12 s",
+        ),
+        (&["check", BASE, "--set", "duration_s=1e30"][..], ""),
+        (&["run", "/dev/zero"][..], "larger than 64 MiB"),
+        (
+            &[
+                "sweep",
+                BASE,
+                "--param",
+                "wind.reference.speed_mps=8..9:1",
+                "--jobs",
+                "10000",
+            ][..],
+            "--jobs",
+        ),
+        (
+            &[
+                "sweep",
+                BASE,
+                "--param",
+                "wind.reference.speed_mps=8..9:1",
+                "--duration",
+                "1e9",
+                "--out",
+                &out,
+            ][..],
+            "--duration",
+        ),
+        (
+            &[
+                "min-wind",
+                BASE,
+                "--param",
+                "wind.reference.speed_mps",
+                "--range",
+                "2..26",
+                "--scan",
+                "100000",
+            ][..],
+            "field `--scan`",
+        ),
+        (
+            &[
+                "min-wind",
+                BASE,
+                "--param",
+                "wind.reference.speed_mps",
+                "--range",
+                "2..26",
+                "--margin",
+                "1e9",
+            ][..],
+            "field `--margin`",
+        ),
+        (
+            &[
+                "min-wind",
+                BASE,
+                "--param",
+                "wind.reference.speed_mps",
+                "--range",
+                "8..9",
+                "--tol",
+                "1e-300",
+            ][..],
+            "field `--tol`: 1e-300 is below the spacing",
+        ),
+        (
+            &["profile", BASE, "--altitudes", "0..1e9:1"][..],
+            "--altitudes",
+        ),
+    ] {
+        // `check` takes no --set: it is refused by clap (2); every other case is exit 3.
+        let output = soar(args);
+        let message = text(&output);
+        if args[0] == "check" {
+            assert_eq!(output.status.code(), Some(2), "{args:?}: {message}");
+            continue;
+        }
+        assert_eq!(output.status.code(), Some(3), "{args:?}: {message}");
+        assert!(message.contains(expected), "{args:?}: {message}");
+    }
+    assert!(started.elapsed().as_secs() < 60, "{:?}", started.elapsed());
+    // A sweep whose every case failed stays a failure when it is resumed.
+    let again = soar(&[
+        "sweep",
+        BASE,
+        "--param",
+        "wind.reference.speed_mps=8..9:1",
+        "--duration",
+        "1e9",
+        "--out",
+        &out,
+    ]);
+    assert_eq!(again.status.code(), Some(3), "{}", text(&again));
+    assert!(
+        text(&again).contains("resumed 2, 2 could not be built"),
+        "{}",
+        text(&again)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// Issue 32: `soar plot` reads strictly: a text cell in a number column names the file, line
+/// and column; a time axis that stands still is refused; a text column cannot be plotted; each is
+/// exit 3.
+#[test]
+fn plot_reads_its_input_strictly() {
+    let dir = scratch_dir("plot-strict");
+    let run_dir = dir.join("run");
+    let run = soar(&[
+        "run",
+        "scenarios/barnes-tilted-circle.ron",
+        "--set",
+        "duration_s=2.0",
+        "--out",
+        &run_dir.display().to_string(),
+        "--quiet",
+    ]);
+    assert!(run.status.success(), "{}", text(&run));
+    let csv_path = run_dir.join("trajectory.csv");
+    let original = std::fs::read_to_string(&csv_path).unwrap();
+    let r = run_dir.display().to_string();
+    let plot = |extra: &[&str]| soar(&[&["plot", r.as_str()][..], extra].concat());
+    let vars = plot(&["--vars", "phase"]);
+    assert_eq!(vars.status.code(), Some(3), "{}", text(&vars));
+    assert!(
+        text(&vars).contains("`phase` of trajectory.csv holds text"),
+        "{}",
+        text(&vars)
+    );
+    // Line 3 (the second sample), column 4 (altitude_m): a word.
+    let mut lines: Vec<String> = original.lines().map(str::to_owned).collect();
+    let mut cells: Vec<&str> = lines[2].split(',').collect();
+    cells[3] = "high";
+    lines[2] = cells.join(",");
+    std::fs::write(&csv_path, lines.join("\n") + "\n").unwrap();
+    let bad = plot(&[]);
+    assert_eq!(bad.status.code(), Some(3), "{}", text(&bad));
+    assert!(
+        text(&bad).contains("trajectory.csv:3: column 4 (`altitude_m`): `high` is not a number"),
+        "{}",
+        text(&bad)
+    );
+    // Every sample at the same time.
+    let constant: Vec<String> = original
+        .lines()
+        .enumerate()
+        .map(|(i, line)| match i {
+            0 => line.to_owned(),
+            _ => format!("7{}", &line[line.find(',').unwrap()..]),
+        })
+        .collect();
+    std::fs::write(&csv_path, constant.join("\n") + "\n").unwrap();
+    let flat = plot(&[]);
+    assert_eq!(flat.status.code(), Some(3), "{}", text(&flat));
+    assert!(
+        text(&flat).contains("time must increase"),
+        "{}",
+        text(&flat)
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

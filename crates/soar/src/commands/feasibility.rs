@@ -12,6 +12,11 @@ use super::{emit, input_error};
 use crate::args::FeasibilityArgs;
 
 pub(crate) fn command(args: &FeasibilityArgs) -> ExitCode {
+    if let Some(out) = &args.table.out
+        && let Err(code) = super::check_out_file("--out", out)
+    {
+        return code;
+    }
     let options = FeasibilityOptions {
         airspeed_mps: args.airspeed,
         climb_deg: args.climb_deg,

@@ -359,6 +359,13 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
         );
         return ExitCode::from(super::EXIT_CONFIG);
     };
+    let out_dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| super::default_out("fly-", &args.scenario.file));
+    if let Err(code) = super::check_out_dir("--out", &out_dir) {
+        return code;
+    }
     let loaded = match args
         .scenario
         .load()
@@ -479,10 +486,6 @@ pub(crate) fn command(args: &crate::args::FlyArgs) -> ExitCode {
         Ok(flight) => flight,
         Err(error) => return super::input_error(&error),
     };
-    let out_dir = args
-        .out
-        .clone()
-        .unwrap_or_else(|| super::default_out("fly-", &args.scenario.file));
     if let Err(error) = write_flight(&flight, &out_dir) {
         eprintln!("soar: {error}");
         return ExitCode::from(super::EXIT_RUNTIME);

@@ -6,6 +6,9 @@ use super::exit_for;
 use crate::args::MergeArgs;
 
 pub(crate) fn command(args: &MergeArgs) -> ExitCode {
+    if let Err(code) = super::check_out_dir("--out", &args.out) {
+        return code;
+    }
     match soar_research::sweep::merge(&args.dirs, &args.out) {
         Ok(report) => {
             println!(

@@ -33,6 +33,13 @@ pub(crate) fn command(args: &MinWindArgs) -> ExitCode {
         overrides: args.overrides.clone(),
         scan_points: args.scan,
     };
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out("min-wind-", &args.file));
+    if let Err(code) = super::check_out_dir("--out", &out) {
+        return code;
+    }
     let mut log = |e: &Evaluation| {
         if !args.quiet {
             println!("{}", evaluation_line(&options.param, e));
@@ -42,10 +49,6 @@ pub(crate) fn command(args: &MinWindArgs) -> ExitCode {
         Ok(result) => result,
         Err(error) => return exit_for(&error),
     };
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out("min-wind-", &args.file));
     let json = serde_json::to_string_pretty(&result).expect("result is plain data");
     if let Err(error) =
         soar_scenario::output::write_atomic(&out.join("min-wind.json"), json.as_bytes())
@@ -61,7 +64,7 @@ pub(crate) fn command(args: &MinWindArgs) -> ExitCode {
     match (&result.refused, result.threshold, result.bracket) {
         (Some(reason), _, _) => {
             eprintln!(
-                "soar: {}: --range: {reason} (every evaluation is in {})",
+                "soar: {}: {reason} (every evaluation is in {})",
                 args.file.display(),
                 out.join("min-wind.json").display()
             );

@@ -79,6 +79,48 @@ pub(crate) fn default_out(prefix: &str, file: &Path) -> PathBuf {
     PathBuf::from("out").join(format!("{prefix}{stem}"))
 }
 
+/// Checks an output folder before any work starts: `dir` (the value of `option`, or its default)
+/// must be a folder or not exist yet, and the nearest part of it that exists must be a folder. An
+/// input file given where a folder is expected is a configuration error naming the option,
+/// printed here; [`EXIT_CONFIG`].
+pub(crate) fn check_out_dir(option: &str, dir: &Path) -> Result<(), ExitCode> {
+    let existing = dir
+        .ancestors()
+        .filter(|a| !a.as_os_str().is_empty())
+        .find(|a| a.exists());
+    match existing {
+        Some(found) if !found.is_dir() => {
+            let what = if found == dir {
+                "is a file".to_owned()
+            } else {
+                format!("lies under {}, which is a file", found.display())
+            };
+            eprintln!(
+                "soar: {option} {}: {what}; expected a folder to write the outputs into",
+                dir.display()
+            );
+            Err(ExitCode::from(EXIT_CONFIG))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Checks an output file before any work starts: `file` (the value of `option`) must not be a
+/// folder, nor lie under a file; [`EXIT_CONFIG`] with a message naming the option.
+pub(crate) fn check_out_file(option: &str, file: &Path) -> Result<(), ExitCode> {
+    if file.is_dir() {
+        eprintln!(
+            "soar: {option} {}: is a folder; expected the file to write",
+            file.display()
+        );
+        return Err(ExitCode::from(EXIT_CONFIG));
+    }
+    match file.parent() {
+        Some(parent) if !parent.as_os_str().is_empty() => check_out_dir(option, parent),
+        _ => Ok(()),
+    }
+}
+
 /// Prints an input error with its causes; [`EXIT_CONFIG`].
 pub(crate) fn input_error(error: &ScenarioError) -> ExitCode {
     eprint!("{}", error_report(error));
@@ -149,6 +191,24 @@ impl RunObserver for Observers<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn an_output_folder_that_is_a_file_is_refused_before_the_work() {
+        let dir = std::env::temp_dir().join(format!("soar-out-check-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let file = dir.join("file.txt");
+        std::fs::write(&file, "").unwrap();
+        assert!(check_out_dir("--out", &dir).is_ok());
+        assert!(check_out_dir("--out", &dir.join("new/deeper")).is_ok());
+        assert!(check_out_dir("--out", &file).is_err());
+        assert!(check_out_dir("--out", &file.join("below")).is_err());
+        assert!(check_out_dir("--out", Path::new("relative-new-folder")).is_ok());
+        assert!(check_out_file("--out", &dir.join("table.csv")).is_ok());
+        assert!(check_out_file("--out", &dir).is_err());
+        assert!(check_out_file("--out", &file.join("table.csv")).is_err());
+        assert!(check_out_file("--out", Path::new("table.csv")).is_ok());
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 
     #[test]
     fn a_cause_already_printed_is_not_repeated() {

@@ -17,6 +17,14 @@ pub(crate) fn command(args: &PeriodicArgs) -> ExitCode {
         );
         return ExitCode::from(super::EXIT_CONFIG);
     }
+    let file = &args.scenario.file;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| default_out("periodic-", file));
+    if let Err(code) = super::check_out_dir("--out", &out) {
+        return code;
+    }
     let loaded = match args.scenario.load() {
         Ok(loaded) => loaded,
         Err(error) => return exit_for(&error),
@@ -31,11 +39,6 @@ pub(crate) fn command(args: &PeriodicArgs) -> ExitCode {
         Ok(cycle) => cycle,
         Err(error) => return exit_for(&error),
     };
-    let file = &args.scenario.file;
-    let out = args
-        .out
-        .clone()
-        .unwrap_or_else(|| default_out("periodic-", file));
     let json = serde_json::to_string_pretty(&cycle).expect("result is plain data");
     if let Err(error) =
         soar_scenario::output::write_atomic(&out.join("periodic.json"), json.as_bytes())

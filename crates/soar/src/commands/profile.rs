@@ -8,6 +8,11 @@ use super::{emit, input_error};
 use crate::args::ProfileArgs;
 
 pub(crate) fn command(args: &ProfileArgs) -> ExitCode {
+    if let Some(out) = &args.table.out
+        && let Err(code) = super::check_out_file("--out", out)
+    {
+        return code;
+    }
     let loaded = parse_altitudes(&args.table.altitudes)
         .and_then(|altitudes| Ok((args.scenario.load()?, altitudes)));
     match loaded {

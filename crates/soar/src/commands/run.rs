@@ -9,7 +9,7 @@ use soar_interchange::flightgear::{FdmContext, FlightGearStream};
 use soar_interchange::realtime::RealtimePacer;
 use soar_scenario::RunOptions;
 
-use super::{Observers, default_out, input_error, output_error};
+use super::{Observers, check_out_dir, default_out, input_error, output_error};
 use crate::args::RunArgs;
 
 pub(crate) fn command(args: &RunArgs) -> ExitCode {
@@ -32,14 +32,17 @@ pub(crate) fn command(args: &RunArgs) -> ExitCode {
             }
         },
     };
-    let loaded = match args.scenario.load() {
-        Ok(loaded) => loaded,
-        Err(error) => return input_error(&error),
-    };
     let out_dir = args
         .out
         .clone()
         .unwrap_or_else(|| default_out("", &args.scenario.file));
+    if let Err(code) = check_out_dir("--out", &out_dir) {
+        return code;
+    }
+    let loaded = match args.scenario.load() {
+        Ok(loaded) => loaded,
+        Err(error) => return input_error(&error),
+    };
     let mut stream = match &target {
         None => None,
         Some((address, rate_hz)) => {

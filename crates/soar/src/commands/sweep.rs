@@ -32,14 +32,16 @@ pub(crate) fn command(args: &SweepArgs) -> ExitCode {
             source.describe()
         );
     }
-    if args.jobs == Some(0) {
-        eprintln!("soar: --jobs: expected ≥ 1");
-        return ExitCode::from(super::EXIT_CONFIG);
+    if let Err(error) = soar_research::sweep::check_jobs(args.jobs) {
+        return input_error(&error);
     }
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| default_out("sweep-", &args.file));
+    if let Err(code) = super::check_out_dir("--out", &out) {
+        return code;
+    }
     let options = SweepOptions {
         jobs: args.jobs,
         shard,
@@ -74,18 +76,19 @@ pub(crate) fn command(args: &SweepArgs) -> ExitCode {
                 println!("results:   {}", report.results.display());
             }
             match &report.first_error {
-                // Every case run failed to build: a cluster job must not pass for a success.
-                Some((case, message)) if report.failed == report.ran => {
+                // Every case of the shard failed to build, run now or resumed: a cluster job
+                // must not pass for a success.
+                Some((case, message)) if report.failed == report.owned => {
                     eprintln!(
                         "soar: no case of the sweep could be built ({} of {}); the first, case {case}: {message}",
-                        report.failed, report.ran
+                        report.failed, report.owned
                     );
                     ExitCode::from(super::EXIT_CONFIG)
                 }
                 Some((case, message)) => {
                     eprintln!(
                         "soar: warning: {} of {} cases could not be built (their rows say why); the first, case {case}: {message}",
-                        report.failed, report.ran
+                        report.failed, report.owned
                     );
                     ExitCode::SUCCESS
                 }

@@ -3,15 +3,27 @@
 
 use std::path::Path;
 
-/// Columns of `trajectory.csv` by name.
+/// The columns of `trajectory.csv` that hold text, not numbers (the controller's phase).
+const TEXT_COLUMNS: [&str; 1] = ["phase"];
+
+/// Columns of `trajectory.csv` by name, read strictly: every cell of a number column is a
+/// number (`NaN` and `inf` as soar writes them included), and time never decreases.
+#[derive(Debug)]
 pub(super) struct Trajectory {
     header: Vec<String>,
+    /// Whether each column holds text ([`TEXT_COLUMNS`]); its cells are not kept.
+    text: Vec<bool>,
     rows: Vec<Vec<f64>>,
 }
 
 impl Trajectory {
     pub(super) fn read(path: &Path) -> Result<Self, String> {
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text =
+            soar_aero::read_text_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Self::parse(&text, path)
+    }
+
+    fn parse(text: &str, path: &Path) -> Result<Self, String> {
         let mut lines = text.lines();
         let header: Vec<String> = lines
             .next()
@@ -19,38 +31,104 @@ impl Trajectory {
             .split(',')
             .map(|h| h.trim().to_owned())
             .collect();
+        let is_text: Vec<bool> = header
+            .iter()
+            .map(|h| TEXT_COLUMNS.contains(&h.as_str()))
+            .collect();
         let mut rows = Vec::new();
         for (n, line) in lines.enumerate() {
-            let row: Vec<f64> = line
-                .split(',')
-                .map(|cell| cell.trim().parse::<f64>().unwrap_or(f64::NAN))
-                .collect();
-            if row.len() != header.len() {
+            let line_number = n + 2;
+            let cells: Vec<&str> = line.split(',').collect();
+            if cells.len() != header.len() {
                 return Err(format!(
-                    "{}:{}: {} cells, the header has {}",
+                    "{}:{line_number}: {} cells, the header has {}",
                     path.display(),
-                    n + 2,
-                    row.len(),
+                    cells.len(),
                     header.len()
                 ));
+            }
+            let mut row = Vec::with_capacity(cells.len());
+            for (column, (cell, &text)) in cells.iter().zip(&is_text).enumerate() {
+                if text {
+                    row.push(f64::NAN);
+                    continue;
+                }
+                let value = cell.trim().parse::<f64>().map_err(|_| {
+                    format!(
+                        "{}:{line_number}: column {} (`{}`): `{}` is not a number",
+                        path.display(),
+                        column + 1,
+                        header[column],
+                        cell.trim()
+                    )
+                })?;
+                row.push(value);
             }
             rows.push(row);
         }
         if rows.len() < 2 {
             return Err(format!("{}: fewer than two samples", path.display()));
         }
-        Ok(Self { header, rows })
+        let trajectory = Self {
+            header,
+            text: is_text,
+            rows,
+        };
+        trajectory.check_time(path)?;
+        Ok(trajectory)
     }
 
-    /// The column `name`, if the file has it.
-    pub(super) fn get(&self, name: &str) -> Option<Vec<f64>> {
-        let index = self.header.iter().position(|h| h == name)?;
-        Some(self.rows.iter().map(|r| r[index]).collect())
+    /// Time is finite, never decreases from one sample to the next, and the run spans some.
+    fn check_time(&self, path: &Path) -> Result<(), String> {
+        let t = self
+            .column("t_s")
+            .map_err(|e| format!("{}: {e}", path.display()))?;
+        for (i, pair) in t.windows(2).enumerate() {
+            if !(pair[0].is_finite() && pair[1].is_finite()) || pair[1] < pair[0] {
+                return Err(format!(
+                    "{}:{}: `t_s` goes from {} s to {} s: time must increase from sample to sample",
+                    path.display(),
+                    i + 3,
+                    pair[0],
+                    pair[1]
+                ));
+            }
+        }
+        if t[t.len() - 1] <= t[0] {
+            return Err(format!(
+                "{}: every sample is at t = {} s: time must increase over the run",
+                path.display(),
+                t[0]
+            ));
+        }
+        Ok(())
+    }
+
+    /// The column `name`: `Ok(None)` if the file lacks it, an error if it holds text.
+    pub(super) fn get(&self, name: &str) -> Result<Option<Vec<f64>>, String> {
+        let Some(index) = self.header.iter().position(|h| h == name) else {
+            return Ok(None);
+        };
+        if self.text[index] {
+            let numbers: Vec<&str> = self
+                .header
+                .iter()
+                .zip(&self.text)
+                .filter(|(_, text)| !**text)
+                .map(|(h, _)| h.as_str())
+                .collect();
+            return Err(format!(
+                "column `{name}` of trajectory.csv holds text, which cannot be plotted; the \
+                 number columns are: {}",
+                numbers.join(", ")
+            ));
+        }
+        Ok(Some(self.rows.iter().map(|r| r[index]).collect()))
     }
 
     /// The column `name`, which every trajectory has.
     pub(super) fn column(&self, name: &str) -> Result<Vec<f64>, String> {
-        self.get(name)
+        self.get(name)?
             .ok_or_else(|| format!("trajectory.csv has no column `{name}`"))
     }
 
@@ -96,28 +174,44 @@ pub(super) struct Cycle {
     pub(super) energy_air_start_j: f64,
 }
 
-/// `summary.json`'s scenario name and complete cycles.
+/// `summary.json`'s scenario name and complete cycles, read strictly: every cycle has its
+/// numbers.
 pub(super) fn read_summary(dir: &Path) -> Result<(String, Vec<Cycle>), String> {
     let path = dir.join("summary.json");
     let summary: serde_json::Value = serde_json::from_str(
-        &std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?,
+        &soar_aero::read_text_file(&path).map_err(|e| format!("{}: {e}", path.display()))?,
     )
     .map_err(|e| format!("{}: {e}", path.display()))?;
-    let number = |c: &serde_json::Value, key: &str| c[key].as_f64().unwrap_or(f64::NAN);
-    let cycles = summary["cycles"]
-        .as_array()
-        .map(|cycles| {
-            cycles
-                .iter()
-                .map(|c| Cycle {
-                    index: number(c, "index"),
-                    start_s: number(c, "start_s"),
-                    period_s: number(c, "period_s"),
-                    energy_air_start_j: number(c, "energy_air_start_j"),
+    let cycles = match &summary["cycles"] {
+        serde_json::Value::Null => Vec::new(),
+        serde_json::Value::Array(cycles) => cycles
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let number = |key: &str| {
+                    c[key].as_f64().ok_or_else(|| {
+                        format!(
+                            "{}: `cycles[{i}].{key}`: expected a number, found {}",
+                            path.display(),
+                            c[key]
+                        )
+                    })
+                };
+                Ok(Cycle {
+                    index: number("index")?,
+                    start_s: number("start_s")?,
+                    period_s: number("period_s")?,
+                    energy_air_start_j: number("energy_air_start_j")?,
                 })
-                .collect()
-        })
-        .unwrap_or_default();
+            })
+            .collect::<Result<_, String>>()?,
+        other => {
+            return Err(format!(
+                "{}: `cycles`: expected a list of cycles, found {other}",
+                path.display()
+            ));
+        }
+    };
     let name = summary["scenario"].as_str().unwrap_or("run").to_owned();
     Ok((name, cycles))
 }
@@ -137,5 +231,51 @@ pub(super) fn wind_text(loaded: &soar_scenario::LoadedScenario) -> String {
         format!("{short}…")
     } else {
         text
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(text: &str) -> Result<Trajectory, String> {
+        Trajectory::parse(text, Path::new("run/trajectory.csv"))
+    }
+
+    /// Issue 32: a text cell in a number column is named by file, line and column; a time axis
+    /// that stands still or goes back is refused; a text column cannot be plotted.
+    #[test]
+    fn the_trajectory_is_read_strictly() {
+        let good = "t_s,altitude_m,phase\n0,10,climb\n0.1,NaN,dive, turn\n";
+        // A comma in the phase would split it: soar writes a space instead.
+        assert!(parse(good).unwrap_err().contains(":3: 4 cells"));
+        let good = "t_s,altitude_m,phase\n0,10,climb\n0.1,NaN,dive\n0.1,inf,dive\n";
+        let trajectory = parse(good).unwrap();
+        assert_eq!(trajectory.column("t_s").unwrap(), vec![0.0, 0.1, 0.1]);
+        assert!(trajectory.column("altitude_m").unwrap()[1].is_nan());
+        assert_eq!(trajectory.get("missing"), Ok(None));
+        let text = trajectory.get("phase").unwrap_err();
+        assert!(
+            text.contains("`phase`")
+                && text.contains("holds text")
+                && text.contains("t_s, altitude_m"),
+            "{text}"
+        );
+        let error = parse("t_s,altitude_m,phase\n0,10,climb\n0.1,ten,dive\n").unwrap_err();
+        assert_eq!(
+            error,
+            "run/trajectory.csv:3: column 2 (`altitude_m`): `ten` is not a number"
+        );
+        let error = parse("t_s,altitude_m\n0,1\n0.2,1\n0.1,1\n").unwrap_err();
+        assert!(
+            error.starts_with("run/trajectory.csv:4: `t_s` goes from 0.2 s to 0.1 s"),
+            "{error}"
+        );
+        let error = parse("t_s,altitude_m\n5,1\n5,2\n").unwrap_err();
+        assert!(error.contains("every sample is at t = 5 s"), "{error}");
+        let error = parse("t_s,altitude_m\nNaN,1\n5,2\n").unwrap_err();
+        assert!(error.contains("time must increase"), "{error}");
+        let error = parse("altitude_m\n1\n2\n").unwrap_err();
+        assert!(error.contains("no column `t_s`"), "{error}");
     }
 }

@@ -126,7 +126,7 @@ fn panels(
 ) -> Result<Vec<Panel>, String> {
     let mut panels = Vec::new();
     for name in vars {
-        match trajectory.get(name) {
+        match trajectory.get(name)? {
             Some(values) => panels.push(Panel {
                 name: name.clone(),
                 values,
@@ -445,42 +445,68 @@ pub(crate) const FIGURES: [&str; 6] = [
     "cycle-energy",
 ];
 
+/// Why `soar plot` failed: its input (the run's files, the options, the font), exit code 3, or
+/// writing a figure, exit code 1.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum PlotError {
+    /// The run's files or the options are wrong: a configuration error.
+    Input(String),
+    /// A figure could not be written.
+    Output(String),
+}
+
+impl std::fmt::Display for PlotError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::Input(message) | Self::Output(message) => f.write_str(message),
+        }
+    }
+}
+
 /// Writes every figure of the run in `dir` into `out` (created if needed); returns the files and
 /// the notes (panels left out) for the user.
 pub(crate) fn plot(
     dir: &Path,
     out: &Path,
     options: &PlotOptions,
-) -> Result<(Vec<PathBuf>, Vec<String>), String> {
+) -> Result<(Vec<PathBuf>, Vec<String>), PlotError> {
     let mut notes = Vec::new();
-    let figures = load(dir, options, &mut notes)?;
-    register_font()?;
-    std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let figures = load(dir, options, &mut notes).map_err(PlotError::Input)?;
+    register_font().map_err(PlotError::Input)?;
+    plot_figures(&figures, out).map(|written| (written, notes))
+}
+
+fn plot_figures(figures: &Figures, out: &Path) -> Result<Vec<PathBuf>, PlotError> {
+    let fail = |e: String| PlotError::Output(e);
+    std::fs::create_dir_all(out).map_err(|e| fail(format!("{}: {e}", out.display())))?;
     let mut written = Vec::new();
     for name in FIGURES {
         let png = out.join(format!("{name}.png"));
         draw(
             name,
             BitMapBackend::new(&png, SIZE).into_drawing_area(),
-            &figures,
+            figures,
         )
-        .map_err(|e| format!("{}: {e}", png.display()))?;
+        .map_err(|e| fail(format!("{}: {e}", png.display())))?;
         let svg = out.join(format!("{name}.svg"));
         draw(
             name,
             SVGBackend::new(&svg, SIZE).into_drawing_area(),
-            &figures,
+            figures,
         )
-        .map_err(|e| format!("{}: {e}", svg.display()))?;
+        .map_err(|e| fail(format!("{}: {e}", svg.display())))?;
         written.push(png);
         written.push(svg);
     }
-    Ok((written, notes))
+    Ok(written)
 }
 
 /// `soar plot DIR [--scenario FILE] [--vars A,B] [--time A..B] [--out DIR]`.
 pub(crate) fn command(args: &crate::args::PlotArgs) -> std::process::ExitCode {
     let out = args.out.clone().unwrap_or_else(|| args.dir.join("plots"));
+    if let Err(code) = super::check_out_dir("--out", &out) {
+        return code;
+    }
     let title = match &args.scenario {
         Some(file) => match soar_scenario::load_scenario(file, &[]) {
             Ok(loaded) => format!(
@@ -505,9 +531,12 @@ pub(crate) fn command(args: &crate::args::PlotArgs) -> std::process::ExitCode {
             println!("plots:     {} files in {}", files.len(), out.display());
             std::process::ExitCode::SUCCESS
         }
-        Err(message) => {
-            eprintln!("soar: plot: {message}");
-            std::process::ExitCode::from(super::EXIT_RUNTIME)
+        Err(error) => {
+            eprintln!("soar: plot: {error}");
+            std::process::ExitCode::from(match error {
+                PlotError::Input(_) => super::EXIT_CONFIG,
+                PlotError::Output(_) => super::EXIT_RUNTIME,
+            })
         }
     }
 }
