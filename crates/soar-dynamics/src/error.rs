@@ -41,6 +41,25 @@ pub enum DynamicsError {
         /// The configured minimum, s.
         dt_min_s: f64,
     },
+    /// The adaptive integrator took more steps in one call than it may (its tolerances ask for
+    /// more than the state's precision gives, or the dynamics are stiff there).
+    #[error(
+        "integration stalled at t = {time_s} s: {steps} steps (accepted and rejected) on the \
+         way from {start_s} s to {end_s} s, more than the {max_steps} one interval may take; \
+         loosen integrator.rtol and integrator.atol"
+    )]
+    TooManySteps {
+        /// Time reached, s.
+        time_s: f64,
+        /// Start of the interval, s.
+        start_s: f64,
+        /// End of the interval, s.
+        end_s: f64,
+        /// Steps taken.
+        steps: u64,
+        /// The limit.
+        max_steps: u64,
+    },
     /// An integration was asked to run backwards or over a non-finite interval.
     #[error(
         "integration interval: expected finite times with end >= start, got {start_s} s to {end_s} s"

@@ -90,6 +90,16 @@ impl<V: OdeVector, F: FnMut(f64, &V) -> V> OdeSystem<V> for FnSystem<F> {
 /// reporting that beats grinding on.
 pub const DEFAULT_DT_MIN_S: f64 = 1e-6;
 
+/// Smallest relative tolerance of the adaptive integrator: 100 times the machine epsilon
+/// (assumed, the usual floor of adaptive solvers: below it the error estimate is round-off and
+/// the step shrinks without end).
+pub const MIN_RTOL: f64 = 100.0 * f64::EPSILON;
+
+/// Most steps, accepted and rejected, one [`Integrator::advance`] of the adaptive integrator
+/// takes before it reports a stall (assumed: a controller period needs tens; a million take about
+/// two seconds of the 6-DoF model and mean the tolerances cannot be met).
+pub const MAX_ADAPTIVE_STEPS_PER_ADVANCE: u64 = 1_000_000;
+
 fn default_dt_min_s() -> f64 {
     DEFAULT_DT_MIN_S
 }
@@ -140,6 +150,16 @@ impl IntegratorSpec {
                 dt_min_s,
             } => {
                 require_positive("integrator.rtol", rtol)?;
+                if rtol < MIN_RTOL {
+                    return Err(DynamicsError::invalid(
+                        "integrator.rtol",
+                        format!(
+                            "a relative tolerance >= {MIN_RTOL:e} (100 times the precision of a \
+                             double: below it no step meets the tolerance)"
+                        ),
+                        format!("{rtol:e}"),
+                    ));
+                }
                 require_positive("integrator.atol", atol)?;
                 require_positive("integrator.dt_initial_s", dt_initial_s)?;
                 require_positive("integrator.dt_max_s", dt_max_s)?;
@@ -577,12 +597,39 @@ impl Integrator {
         // derivative, see `OdeSystem::project`); a rejected step keeps its first stage. The
         // first step starts from the caller's derivative when given.
         let mut k_first: Option<V> = start_derivative;
+        let steps_before = self.stats.accepted_steps + self.stats.rejected_steps;
         loop {
+            let steps = self.stats.accepted_steps + self.stats.rejected_steps - steps_before;
+            if steps >= MAX_ADAPTIVE_STEPS_PER_ADVANCE {
+                return Err(IntegrationFailure {
+                    error: DynamicsError::TooManySteps {
+                        time_s: t,
+                        start_s: t0_s,
+                        end_s: t1_s,
+                        steps,
+                        max_steps: MAX_ADAPTIVE_STEPS_PER_ADVANCE,
+                    },
+                    last_good_time_s: t,
+                    last_good_state: y,
+                });
+            }
             let remaining = t1_s - t;
             // Land exactly on t1: take the remainder when it is shorter than the step (or only
             // slightly longer, to avoid a sliver step).
             let last = remaining <= h * (1.0 + STEP_COUNT_SLACK);
             let h_try = if last { remaining } else { h };
+            if !last && t + h_try == t {
+                // A step below the spacing of doubles at t: time would stand still.
+                return Err(IntegrationFailure {
+                    error: DynamicsError::StepSizeUnderflow {
+                        time_s: t,
+                        dt_s: h_try,
+                        dt_min_s,
+                    },
+                    last_good_time_s: t,
+                    last_good_state: y,
+                });
+            }
             let (mut y_new, err, k0, k_last) =
                 rk_step::<DormandPrince54, V, S>(system, t, &y, h_try, k_first, &mut self.stats);
             let norm = if y_new.all_finite() && err.all_finite() {
@@ -843,5 +890,51 @@ mod tests {
             "{err}"
         );
         assert!(Integrator::new(IntegratorSpec::Euler { dt_s: f64::NAN }).is_err());
+        // Issue 32: a relative tolerance below what a double resolves.
+        let err = IntegratorSpec::DormandPrince {
+            rtol: 1e-300,
+            atol: 1e-6,
+            dt_initial_s: 0.01,
+            dt_max_s: 0.5,
+            dt_min_s: 1e-6,
+        }
+        .validate()
+        .unwrap_err();
+        assert!(
+            err.to_string().starts_with(
+                "integrator.rtol: expected a relative tolerance >= 2.220446049250313e-14"
+            ),
+            "{err}"
+        );
+    }
+
+    /// Issue 32: tolerances no step can meet, with a minimum step that allows any, end with a
+    /// stall after a bounded number of steps instead of stepping without end.
+    #[test]
+    fn an_unreachable_tolerance_stalls_after_a_bounded_number_of_steps() {
+        let mut integrator = Integrator::new(IntegratorSpec::DormandPrince {
+            rtol: MIN_RTOL,
+            atol: 1e-300,
+            dt_initial_s: 1e-3,
+            dt_max_s: 1.0,
+            dt_min_s: 1e-300,
+        })
+        .unwrap();
+        // A derivative with noise at the last bits: no error estimate meets atol 1e-300.
+        let mut noisy =
+            FnSystem(|t: f64, y: &Vector2<f64>| Vector2::new(y[1] + 1e-9 * (1e9 * t).sin(), -y[0]));
+        let started = std::time::Instant::now();
+        let failure = integrator
+            .advance(&mut noisy, 0.0, Vector2::new(1.0, 0.0), 1e6)
+            .unwrap_err();
+        assert!(
+            matches!(
+                failure.error,
+                DynamicsError::TooManySteps { .. } | DynamicsError::StepSizeUnderflow { .. }
+            ),
+            "{}",
+            failure.error
+        );
+        assert!(started.elapsed().as_secs() < 30, "{:?}", started.elapsed());
     }
 }

@@ -133,9 +133,12 @@ fn check_run_size(
 ) -> Result<(), ScenarioError> {
     let duration_s = limits.duration_s;
     let duration = if duration_overridden {
-        format!("the run's duration {duration_s:?} s (set by the command: --duration)")
+        format!(
+            "the run's duration {} s (set by the command: --duration)",
+            shown(duration_s)
+        )
     } else {
-        format!("duration_s = {duration_s:?} s")
+        format!("duration_s = {} s", shown(duration_s))
     };
     let period_s = crate::runner::effective_period_s(controller_period_s, integrator);
     match *integrator {
@@ -147,10 +150,11 @@ fn check_run_size(
                     path,
                     "integrator.dt_s",
                     format!(
-                        "a step of {dt_s:?} s is {per_period:.3e} steps per controller period of \
-                         {controller_period_s:?} s; expected at most \
-                         {MAX_STEPS_PER_CONTROLLER_PERIOD:.0e} steps per period, a step of at \
-                         least {:.3e} s",
+                        "a step of {} s is {per_period:.3e} steps per controller period of {} s; \
+                         expected at most {MAX_STEPS_PER_CONTROLLER_PERIOD:.0e} steps per period, \
+                         a step of at least {:.3e} s",
+                        shown(dt_s),
+                        shown(controller_period_s),
                         controller_period_s / MAX_STEPS_PER_CONTROLLER_PERIOD
                     ),
                 ));
@@ -161,9 +165,10 @@ fn check_run_size(
                     path,
                     "duration_s",
                     format!(
-                        "{duration} at integrator.dt_s = {dt_s:?} s is {steps:.3e} integrator \
-                         steps; a run takes at most {MAX_STEPS_PER_RUN:.0e}: shorten the run to at \
-                         most {:.6e} s or lengthen the step",
+                        "{duration} at integrator.dt_s = {} s is {steps:.3e} integrator steps; a \
+                         run takes at most {MAX_STEPS_PER_RUN:.0e}: shorten the run to at most \
+                         {:.6e} s or lengthen the step",
+                        shown(dt_s),
                         MAX_STEPS_PER_RUN * dt_s
                     ),
                 ));
@@ -176,9 +181,10 @@ fn check_run_size(
                     path,
                     "duration_s",
                     format!(
-                        "{duration} at the controller's period of {period_s:?} s is {instants:.3e} \
+                        "{duration} at the controller's period of {} s is {instants:.3e} \
                          controller instants; a run takes at most {MAX_STEPS_PER_RUN:.0e}: \
                          shorten the run to at most {:.6e} s",
+                        shown(period_s),
                         MAX_STEPS_PER_RUN * period_s
                     ),
                 ));
@@ -192,15 +198,26 @@ fn check_run_size(
             path,
             "duration_s",
             format!(
-                "{duration} sampled every output.sample_interval_s = {:?} s (at least the \
-                 controller's period, {period_s:?} s) is {samples:.3e} trajectory samples; a run \
-                 records at most {MAX_TRAJECTORY_SAMPLES:.0e}: shorten the run or lengthen \
+                "{duration} sampled every output.sample_interval_s = {} s (at least the \
+                 controller's period, {} s) is {samples:.3e} trajectory samples; a run records at \
+                 most {MAX_TRAJECTORY_SAMPLES:.0e}: shorten the run or lengthen \
                  output.sample_interval_s",
-                limits.sample_interval_s
+                shown(limits.sample_interval_s),
+                shown(period_s)
             ),
         ));
     }
     Ok(())
+}
+
+/// A number as a user writes it: `1e7` and `1e-12` in exponent form, `330` and `0.01` plain
+/// (both forms Rust's shortest round-trip digits).
+fn shown(value: f64) -> String {
+    if value != 0.0 && !(1e-3..1e6).contains(&value.abs()) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
 }
 
 /// Stage 1 of a run: validates `options` against the scenario and builds the models, the
