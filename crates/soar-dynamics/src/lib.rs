@@ -30,7 +30,8 @@ pub use model::{
 };
 pub use observe::{AirData, EnergyState, EulerAngles, FlightSnapshot, PowerBudget};
 pub use ode::{
-    DEFAULT_DT_MIN_S, FnSystem, Integrator, IntegratorSpec, IntegratorStats, OdeSystem, OdeVector,
+    DEFAULT_DT_MIN_S, FnSystem, Integrator, IntegratorSpec, IntegratorStats,
+    MAX_ADAPTIVE_STEPS_PER_ADVANCE, MIN_RTOL, OdeSystem, OdeVector,
 };
 pub use point_mass::{
     InverseModeAngles, POINT_MASS_MIN_AIRSPEED_MPS, POINT_MASS_MIN_COS_GAMMA, POINT_MASS_STATE_LEN,
