@@ -188,8 +188,9 @@ fn shard_auto_refuses_a_missing_or_inconsistent_environment() {
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// A bad scenario file is a configuration error (3) for `run` and `sweep` alike; an output that
-/// cannot be written is a failure at run time (1); a command line clap cannot parse is clap's 2.
+/// A bad scenario file or an output folder that is a file is a configuration error (3) for `run`
+/// and `sweep` alike; an output that cannot be written is a failure at run time (1); a command
+/// line clap cannot parse is clap's 2.
 #[test]
 fn exit_codes_tell_configuration_from_runtime_failures() {
     let dir = scratch_dir("codes");
@@ -212,14 +213,25 @@ fn exit_codes_tell_configuration_from_runtime_failures() {
     ]);
     assert_eq!(set.status.code(), Some(3), "{}", text(&set));
 
-    // The output folder is a path under a regular file: nothing can be written there.
+    // The output folder is a path under a regular file: the user gave a file where a folder is
+    // expected, a configuration error found before the run (issue 32; before, exit 1 after it).
     let file = dir.join("a-file");
     std::fs::write(&file, "").unwrap();
     let blocked = file.join("out").display().to_string();
     let run = soar(&["run", BASE, "--set", "duration_s=1", "--out", &blocked]);
-    assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+    assert_eq!(run.status.code(), Some(3), "{}", text(&run));
+    assert!(text(&run).contains("--out"), "{}", text(&run));
     let sweep = soar(&sweep_args(&blocked));
-    assert_eq!(sweep.status.code(), Some(1), "{}", text(&sweep));
+    assert_eq!(sweep.status.code(), Some(3), "{}", text(&sweep));
+    // A folder the system does not let anyone create in (even root): a failure at run time.
+    #[cfg(target_os = "linux")]
+    {
+        let denied = "/proc/self/soar-out";
+        let run = soar(&["run", BASE, "--set", "duration_s=1", "--out", denied]);
+        assert_eq!(run.status.code(), Some(1), "{}", text(&run));
+        let sweep = soar(&sweep_args(denied));
+        assert_eq!(sweep.status.code(), Some(1), "{}", text(&sweep));
+    }
 
     let usage = soar(&["sweep", BASE, "--no-such-option"]);
     assert_eq!(usage.status.code(), Some(2), "{}", text(&usage));
