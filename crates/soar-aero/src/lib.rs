@@ -29,7 +29,7 @@ pub use linear::{
 };
 pub use polar::{DragPolar, DragPolarSpec, InducedDrag};
 pub use table::{Axis, AxisSpec, AxisUnit, NestedValues, OutOfRange, Table, TableSpec, ValueUnit};
-pub use text_file::{MAX_TEXT_FILE_BYTES, read_text_file};
+pub use text_file::{MAX_TEXT_FILE_BYTES, read_regular_text_file, read_text_file};
 
 /// One foot, m (exact; defined once, in soar-atmosphere).
 pub use soar_atmosphere::FOOT_M;

@@ -56,6 +56,23 @@ pub fn read_text_file(path: &Path) -> std::io::Result<String> {
     read_text_file_limited(path, MAX_TEXT_FILE_BYTES)
 }
 
+/// As [`read_text_file`], for a file soar itself writes (a sweep's case files and manifest, a
+/// run's outputs): anything but a regular file — a named pipe, whose opening would wait for a
+/// writer without end, a device, a socket — is refused before it is opened.
+///
+/// # Errors
+/// [`std::io::ErrorKind::InvalidInput`] for a path that is not a regular file; otherwise as
+/// [`read_text_file_limited`].
+pub fn read_regular_text_file(path: &Path) -> std::io::Result<String> {
+    if !std::fs::metadata(path)?.is_file() {
+        return Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file (a device, pipe, socket or folder): not a file soar reads",
+        ));
+    }
+    read_text_file(path)
+}
+
 fn byte_size(bytes: u64) -> String {
     if bytes >= 1 << 20 && bytes.is_multiple_of(1 << 20) {
         format!("{} MiB", bytes >> 20)
@@ -85,6 +102,15 @@ mod tests {
         let error = read_text_file(&dir).unwrap_err();
         assert_eq!(error.kind(), std::io::ErrorKind::IsADirectory);
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn a_device_is_not_a_regular_file() {
+        let error = read_regular_text_file(Path::new("/dev/null")).unwrap_err();
+        assert_eq!(error.kind(), std::io::ErrorKind::InvalidInput, "{error}");
+        let missing = read_regular_text_file(Path::new("/no/such/file")).unwrap_err();
+        assert_eq!(missing.kind(), std::io::ErrorKind::NotFound);
     }
 
     /// An endless source ends at the limit.

@@ -569,7 +569,7 @@ fn case_file(dir: &Path, k: usize) -> PathBuf {
 
 fn read_manifest(dir: &Path) -> Result<Option<SweepManifest>, ScenarioError> {
     let path = dir.join("sweep.json");
-    let manifest: SweepManifest = match soar_aero::read_text_file(&path) {
+    let manifest: SweepManifest = match soar_aero::read_regular_text_file(&path) {
         Ok(text) => serde_json::from_str(&text)
             .map_err(|e| ScenarioError::invalid(&path, "", format!("not a sweep manifest: {e}")))?,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
@@ -607,7 +607,7 @@ enum CaseFile {
 /// file is checked, not trusted: a resumed sweep runs a bad one again, a merge refuses it.
 fn read_case(dir: &Path, k: usize, plan: &SweepPlan, header: &str) -> CaseFile {
     let path = case_file(dir, k);
-    match soar_aero::read_text_file(&path) {
+    match soar_aero::read_regular_text_file(&path) {
         Ok(text) => match check_case_text(&text, k, plan, header) {
             Ok(row) => CaseFile::Row(row.to_owned()),
             Err(why) => CaseFile::Bad(why),
@@ -1126,6 +1126,28 @@ mod tests {
         let mut found = case_files(&dir);
         found.sort_unstable();
         assert_eq!(found, vec![3, 4]);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// Issue 32: a named pipe where a case file should be is a bad case file at once, not a read
+    /// that waits for a writer without end.
+    #[cfg(unix)]
+    #[test]
+    fn a_pipe_for_a_case_file_is_refused_without_waiting() {
+        let dir = std::env::temp_dir().join(format!("soar-sweep-fifo-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        create_cases_dir(&dir).unwrap();
+        let made = std::process::Command::new("mkfifo")
+            .arg(case_file(&dir, 0))
+            .status();
+        if made.is_ok_and(|s| s.success()) {
+            let plan = SweepPlan::new(vec![range("a=1..2:1")]).unwrap();
+            let read = read_case(&dir, 0, &plan, &plan.header());
+            assert!(
+                matches!(&read, CaseFile::Bad(why) if why.contains("not a regular file")),
+                "{read:?}"
+            );
+        }
         std::fs::remove_dir_all(&dir).unwrap();
     }
 

@@ -18,8 +18,8 @@ pub(super) struct Trajectory {
 
 impl Trajectory {
     pub(super) fn read(path: &Path) -> Result<Self, String> {
-        let text =
-            soar_aero::read_text_file(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let text = soar_aero::read_regular_text_file(path)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         Self::parse(&text, path)
     }
 
@@ -179,7 +179,8 @@ pub(super) struct Cycle {
 pub(super) fn read_summary(dir: &Path) -> Result<(String, Vec<Cycle>), String> {
     let path = dir.join("summary.json");
     let summary: serde_json::Value = serde_json::from_str(
-        &soar_aero::read_text_file(&path).map_err(|e| format!("{}: {e}", path.display()))?,
+        &soar_aero::read_regular_text_file(&path)
+            .map_err(|e| format!("{}: {e}", path.display()))?,
     )
     .map_err(|e| format!("{}: {e}", path.display()))?;
     let cycles = match &summary["cycles"] {
