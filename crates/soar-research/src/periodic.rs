@@ -118,6 +118,11 @@ impl CloseOn {
 /// has; the run's length is this many periods).
 pub const MAX_CHECK_CYCLES: u32 = 10_000;
 
+/// Smallest closure tolerance, m and m/s (assumed: one cycle's round-off in height and airspeed
+/// is about 1e-14 — 7e-15 m/s measured on the Barnes snaking cycle — so Newton cannot meet a
+/// tolerance far below 1e-12, and would end after `max_iterations` blaming the scenario).
+pub const MIN_TOLERANCE: f64 = 1e-12;
+
 /// Newton's settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PeriodicOptions {
@@ -371,6 +376,17 @@ pub fn close_scheduled_cycle(
 ) -> Result<PeriodicCycle, ScenarioError> {
     let path = loaded.path.as_path();
     let field = "model.controller";
+    if !(options.tolerance.is_finite() && options.tolerance >= MIN_TOLERANCE) {
+        return Err(ScenarioError::invalid(
+            "periodic",
+            "--tolerance",
+            format!(
+                "expected a residual of at least {MIN_TOLERANCE:e} m and m/s (one cycle's \
+                 round-off is about 1e-14, so Newton could not meet less), found {:e}",
+                options.tolerance
+            ),
+        ));
+    }
     if !(1..=MAX_CHECK_CYCLES).contains(&options.check_cycles) {
         return Err(ScenarioError::invalid(
             "periodic",

@@ -318,6 +318,25 @@ fn a_cycle_beyond_the_polar_is_not_called_closed() {
     assert!(cycle.max_load_factor > 1.2);
 }
 
+/// Issue 32: a closure tolerance below one cycle's round-off is refused by name, not blamed on
+/// the scenario after thirty Newton iterations.
+#[test]
+fn a_tolerance_below_round_off_is_refused_by_name() {
+    let loaded = load(SNAKING[0], &[]);
+    for tolerance in [1e-300, 0.0, f64::NAN] {
+        let error = close_scheduled_cycle(
+            &loaded,
+            &PeriodicOptions {
+                tolerance,
+                ..Default::default()
+            },
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(error.contains("field `--tolerance`"), "{error}");
+    }
+}
+
 /// Issue 32: the drift check's cycle count is capped, named as the command's `--cycles`, before
 /// anything flies (before: `--cycles 4000000000` asked for a run of four billion periods).
 #[test]

@@ -144,7 +144,8 @@ fn check_run_size(
     match *integrator {
         soar_dynamics::IntegratorSpec::Rk4 { dt_s }
         | soar_dynamics::IntegratorSpec::Euler { dt_s } => {
-            let per_period = (controller_period_s / dt_s).round();
+            // A period longer than the run is one interval: the run's own steps.
+            let per_period = (controller_period_s.min(duration_s) / dt_s).round();
             if per_period > MAX_STEPS_PER_CONTROLLER_PERIOD {
                 return Err(ScenarioError::invalid(
                     path,
