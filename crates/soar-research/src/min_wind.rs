@@ -203,6 +203,14 @@ pub fn min_wind(
             ),
         ));
     }
+    if let Some(d) = options.duration_s
+        && !(d.is_finite() && d > 0.0)
+    {
+        return Err(bad(
+            "--duration",
+            &format!("expected a finite number of seconds > 0, found {d}"),
+        ));
+    }
     if options.cycles < 2 {
         return Err(bad(
             "--cycles",

@@ -525,6 +525,21 @@ pub fn check_jobs(jobs: Option<usize>) -> Result<(), ScenarioError> {
     }
 }
 
+/// Checks a `--duration` override: a finite number of seconds > 0.
+///
+/// # Errors
+/// An error naming `--duration`.
+pub fn check_duration(duration_s: Option<f64>) -> Result<(), ScenarioError> {
+    match duration_s {
+        Some(d) if !(d.is_finite() && d > 0.0) => Err(ScenarioError::invalid(
+            "--duration",
+            "",
+            format!("expected a finite number of seconds > 0, found {d}"),
+        )),
+        _ => Ok(()),
+    }
+}
+
 /// Options of [`sweep`].
 #[derive(Debug, Clone, Default)]
 pub struct SweepOptions {
@@ -742,6 +757,7 @@ pub fn sweep(
     progress: &(dyn Fn(usize, usize) + Sync),
 ) -> Result<SweepReport, ScenarioError> {
     check_jobs(options.jobs)?;
+    check_duration(options.duration_s)?;
     let text = soar_aero::read_text_file(scenario_path).map_err(|source| ScenarioError::Read {
         path: scenario_path.to_owned(),
         source,

@@ -456,6 +456,18 @@ fn counts_and_meaningless_options_are_refused_by_name() {
         !dir.join("sweep.json").exists(),
         "checked before any output"
     );
+    for duration in [-1.0, 0.0, f64::NAN, f64::INFINITY] {
+        let options = SweepOptions {
+            jobs: Some(1),
+            shard: Shard::default(),
+            duration_s: Some(duration),
+        };
+        let error = sweep(&path, &plan(), &options, &dir, &no_progress)
+            .unwrap_err()
+            .to_string();
+        assert!(error.starts_with("--duration: "), "{error}");
+    }
+    assert!(!dir.join("sweep.json").exists());
     let _ = std::fs::remove_dir_all(&dir);
 
     let base = MinWindOptions {
@@ -493,6 +505,14 @@ fn counts_and_meaningless_options_are_refused_by_name() {
             },
             "--margin",
             "found 1000000000",
+        ),
+        (
+            MinWindOptions {
+                duration_s: Some(-5.0),
+                ..base.clone()
+            },
+            "--duration",
+            "found -5",
         ),
         (
             MinWindOptions {
