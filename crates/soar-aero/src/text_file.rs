@@ -64,13 +64,22 @@ pub fn read_text_file(path: &Path) -> std::io::Result<String> {
 /// [`std::io::ErrorKind::InvalidInput`] for a path that is not a regular file; otherwise as
 /// [`read_text_file_limited`].
 pub fn read_regular_text_file(path: &Path) -> std::io::Result<String> {
+    read_regular_text_file_limited(path, MAX_TEXT_FILE_BYTES)
+}
+
+/// As [`read_regular_text_file`], with a size limit of `limit` bytes (a run's trajectory.csv may
+/// be larger than [`MAX_TEXT_FILE_BYTES`]).
+///
+/// # Errors
+/// As [`read_regular_text_file`].
+pub fn read_regular_text_file_limited(path: &Path, limit: u64) -> std::io::Result<String> {
     if !std::fs::metadata(path)?.is_file() {
         return Err(std::io::Error::new(
             std::io::ErrorKind::InvalidInput,
             "not a regular file (a device, pipe, socket or folder): not a file soar reads",
         ));
     }
-    read_text_file(path)
+    read_text_file_limited(path, limit)
 }
 
 fn byte_size(bytes: u64) -> String {

@@ -3,6 +3,10 @@
 
 use std::path::Path;
 
+/// Largest trajectory.csv `soar plot` reads, bytes: 4 GiB, what a run of the most samples it
+/// records ([`soar_scenario::MAX_TRAJECTORY_SAMPLES`], about 400 bytes each) writes.
+const MAX_TRAJECTORY_BYTES: u64 = 4 << 30;
+
 /// The columns of `trajectory.csv` that hold text, not numbers (the controller's phase).
 const TEXT_COLUMNS: [&str; 1] = ["phase"];
 
@@ -18,7 +22,7 @@ pub(super) struct Trajectory {
 
 impl Trajectory {
     pub(super) fn read(path: &Path) -> Result<Self, String> {
-        let text = soar_aero::read_regular_text_file(path)
+        let text = soar_aero::text_file::read_regular_text_file_limited(path, MAX_TRAJECTORY_BYTES)
             .map_err(|e| format!("{}: {e}", path.display()))?;
         Self::parse(&text, path)
     }
