@@ -218,6 +218,36 @@ fn finite(field: String, v: f64) -> Result<(), VlmError> {
     }
 }
 
+/// Largest coordinate or length accepted, m (assumed: a thousand kilometres, beyond any
+/// aircraft, so that every difference and product of the geometry's numbers stays finite).
+pub const MAX_LENGTH_M: f64 = 1e6;
+
+/// A finite coordinate within ±[`MAX_LENGTH_M`].
+fn coordinate(field: String, v: f64) -> Result<(), VlmError> {
+    if v.is_finite() && v.abs() <= MAX_LENGTH_M {
+        Ok(())
+    } else {
+        Err(VlmError::field(
+            field,
+            format!("a finite coordinate within +-{MAX_LENGTH_M:e} m (is it in metres?)"),
+            v,
+        ))
+    }
+}
+
+/// A length > 0 and at most [`MAX_LENGTH_M`].
+fn length(field: String, v: f64) -> Result<(), VlmError> {
+    if v.is_finite() && v > 0.0 && v <= MAX_LENGTH_M {
+        Ok(())
+    } else {
+        Err(VlmError::field(
+            field,
+            format!("a finite number > 0 and at most {MAX_LENGTH_M:e} m (is it in metres?)"),
+            v,
+        ))
+    }
+}
+
 /// Most panels accepted: the dense influence matrix is factorised by an LU decomposition whose
 /// time grows as the cube of the panel count. Measured on the shared 2-core development machine
 /// (`cargo run --release -p soar-vlm --example lu_timing`, a mirrored wing, load average 3, the
@@ -395,10 +425,10 @@ impl Configuration {
     pub fn validate(&self) -> Result<(), VlmError> {
         let r = &self.reference;
         positive("reference.area_m2".into(), r.area_m2)?;
-        positive("reference.chord_m".into(), r.chord_m)?;
-        positive("reference.span_m".into(), r.span_m)?;
+        length("reference.chord_m".into(), r.chord_m)?;
+        length("reference.span_m".into(), r.span_m)?;
         for (k, v) in r.point_m.iter().enumerate() {
-            finite(format!("reference.point_m[{k}]"), *v)?;
+            coordinate(format!("reference.point_m[{k}]"), *v)?;
         }
         if self.surfaces.is_empty() {
             return Err(VlmError::field("surfaces", "at least one surface", "none"));
@@ -430,9 +460,9 @@ impl Configuration {
             for (j, sec) in s.sections.iter().enumerate() {
                 let at = format!("{at}.sections[{j}]");
                 for (k, v) in sec.leading_edge_m.iter().enumerate() {
-                    finite(format!("{at}.leading_edge_m[{k}]"), *v)?;
+                    coordinate(format!("{at}.leading_edge_m[{k}]"), *v)?;
                 }
-                positive(format!("{at}.chord_m"), sec.chord_m)?;
+                length(format!("{at}.chord_m"), sec.chord_m)?;
                 finite(format!("{at}.twist_rad"), sec.twist_rad)?;
                 if sec.twist_rad.abs() > 0.5 {
                     return Err(VlmError::field(

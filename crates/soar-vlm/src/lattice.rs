@@ -135,7 +135,19 @@ fn share_panels(sections: &[Section], total: usize) -> Vec<usize> {
         })
         .collect();
     let sum: f64 = lengths.iter().sum();
-    let target: Vec<f64> = lengths.iter().map(|l| total as f64 * l / sum).collect();
+    // The fraction first (`total · l` overflows for a huge l), kept within [0, total]: every
+    // loop below then ends within `total` passes.
+    let target: Vec<f64> = lengths
+        .iter()
+        .map(|l| {
+            let t = total as f64 * (l / sum);
+            if t.is_nan() {
+                0.0
+            } else {
+                t.clamp(0.0, total as f64)
+            }
+        })
+        .collect();
     let mut n: Vec<usize> = target.iter().map(|t| (t.floor() as usize).max(1)).collect();
     while n.iter().sum::<usize>() < total {
         let i = (0..n.len())

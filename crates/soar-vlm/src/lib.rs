@@ -8,8 +8,8 @@ mod solve;
 
 pub use error::VlmError;
 pub use geometry::{
-    Camber, Configuration, ControlSurface, MAX_PANELS, Reference, Section, Spacing, Surface,
-    WARN_PANELS,
+    Camber, Configuration, ControlSurface, MAX_LENGTH_M, MAX_PANELS, Reference, Section, Spacing,
+    Surface, WARN_PANELS,
 };
 pub use lattice::Lattice;
 pub use solve::{

@@ -363,3 +363,27 @@ fn a_singular_lattice_from_a_huge_chord_names_the_chord() {
         }
     }
 }
+
+/// Coordinates whose products overflow (a spanwise share of 8 × 1e308) once hung the panel
+/// sharing in a loop of 2^64 decrements: they are refused, naming the field.
+#[test]
+fn huge_coordinates_are_refused_naming_the_field() {
+    let mut s = right_wing();
+    s[2].leading_edge_m[1] = 1e308;
+    let message = refused(vec![surface("wing", s, true)]);
+    assert!(
+        message.contains("surfaces[0].sections[2].leading_edge_m[1]"),
+        "{message}"
+    );
+    let mut s = right_wing();
+    s[1].chord_m = 1e300;
+    let message = refused(vec![surface("wing", s, true)]);
+    assert!(
+        message.contains("surfaces[0].sections[1].chord_m"),
+        "{message}"
+    );
+    // The largest accepted coordinates still build (or refuse) a lattice, in finite time.
+    let mut s = right_wing();
+    s[2].leading_edge_m[1] = soar_vlm::MAX_LENGTH_M;
+    let _ = Lattice::new(&config(vec![surface("wing", s, true)]));
+}
