@@ -217,13 +217,15 @@ impl GeometryFile {
         })
     }
 
-    /// Reads and parses a geometry file.
+    /// Reads and parses a geometry file (as text of at most soar-aero's
+    /// `MAX_TEXT_FILE_BYTES`, so that an endless source such as `/dev/urandom` ends with an
+    /// error).
     ///
     /// # Errors
     /// [`GeometryError::Read`] or [`GeometryError::Parse`].
     pub fn read(path: &std::path::Path) -> Result<Self, GeometryError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| GeometryError::Read {
+        let text = soar_aero::read_text_file(path).map_err(|source| GeometryError::Read {
             file: file.clone(),
             source,
         })?;

@@ -32,6 +32,19 @@ fn errors_name_the_file_and_field() {
     assert!(e.contains("b.ron") && e.contains("mass.mass_kg"), "{e}");
 }
 
+#[test]
+fn an_endless_or_binary_geometry_file_ends_with_a_read_error() {
+    let path = std::path::Path::new("/dev/urandom");
+    if path.exists() {
+        let e = GeometryFile::read(path).expect_err("endless").to_string();
+        assert!(e.contains("/dev/urandom"), "{e}");
+    }
+    let e = GeometryFile::read(std::path::Path::new(env!("CARGO_MANIFEST_DIR")))
+        .expect_err("a folder")
+        .to_string();
+    assert!(e.contains("cannot read"), "{e}");
+}
+
 mod spans {
     use super::*;
     use soar_aero::{AeroInput, AeroModel, ControlDeflections};
