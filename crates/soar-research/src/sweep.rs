@@ -117,21 +117,34 @@ impl std::str::FromStr for ParamRange {
                 )
             }
         };
-        if step <= 0.0 {
-            return Err(bad("STEP must be > 0"));
-        }
-        if end < start {
-            return Err(bad("END must be ≥ START"));
-        }
-        if (end - start) / step > MAX_CASES as f64 {
-            return Err(bad(&format!("more than {MAX_CASES} values")));
-        }
-        Ok(Self {
+        let range = Self {
             path: path.to_owned(),
             start,
             end,
             step,
-        })
+        };
+        range
+            .problem()
+            .map_or(Ok(range), |problem| Err(bad(&problem)))
+    }
+}
+
+impl ParamRange {
+    /// What makes the range unusable (a bound or step that is not finite, a step ≤ 0, an end
+    /// before the start, more than [`MAX_CASES`] values), or `None`.
+    fn problem(&self) -> Option<String> {
+        let (start, end, step) = (self.start, self.end, self.step);
+        if !(start.is_finite() && end.is_finite() && step.is_finite()) {
+            Some("START, END and STEP must be finite numbers".to_owned())
+        } else if step <= 0.0 {
+            Some("STEP must be > 0".to_owned())
+        } else if end < start {
+            Some("END must be ≥ START".to_owned())
+        } else if (end - start) / step > MAX_CASES as f64 {
+            Some(format!("more than {MAX_CASES} values"))
+        } else {
+            None
+        }
     }
 }
 
@@ -449,6 +462,11 @@ impl SweepManifest {
     /// Why a manifest read from a file is not one a sweep writes (a plan whose values or case
     /// count do not follow from its parameters, a shard out of range), or `None`.
     fn inconsistency(&self) -> Option<String> {
+        for (i, range) in self.plan.params.iter().enumerate() {
+            if let Some(problem) = range.problem() {
+                return Some(format!("`plan.params[{i}]` ({}): {problem}", range.path));
+            }
+        }
         let plan = match SweepPlan::new(self.plan.params.clone()) {
             Ok(plan) => plan,
             Err(error) => return Some(format!("`plan.params`: {error}")),
@@ -1269,9 +1287,21 @@ mod tests {
                 .unwrap()
                 .contains("`plan.case_count` is 1152921504606846976")
         );
-        let mut shard = good;
+        let mut shard = good.clone();
         shard.shard = Shard { index: 3, count: 2 };
         assert!(shard.inconsistency().unwrap().contains("`shard`"));
+        // A range no command line gives: refused before its values are built (1e300 values would
+        // be an allocation without end).
+        let mut huge = good;
+        huge.plan.params[0].step = 1e-300;
+        huge.plan.params[0].end = 1e300;
+        assert!(
+            huge.inconsistency()
+                .unwrap()
+                .contains("more than 10000000 values")
+        );
+        huge.plan.params[0].step = f64::NAN;
+        assert!(huge.inconsistency().unwrap().contains("finite"));
     }
 
     #[test]
