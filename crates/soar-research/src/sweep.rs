@@ -518,9 +518,17 @@ pub fn fnv1a_hex(bytes: &[u8]) -> String {
 /// shared).
 pub const MAX_JOBS_PER_CORE: usize = 4;
 
-/// Most worker threads a sweep starts on this machine: [`MAX_JOBS_PER_CORE`] per core.
+/// The cap on worker threads is never below this (assumed: a cluster script that passes the same
+/// `--jobs` to nodes of different sizes must not fail on the smaller ones for a modest count; 64
+/// idle threads cost a few megabytes).
+pub const MIN_JOBS_CAP: usize = 64;
+
+/// Most worker threads a sweep starts on this machine: [`MAX_JOBS_PER_CORE`] per core, at least
+/// [`MIN_JOBS_CAP`].
 pub fn max_jobs() -> usize {
-    std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get) * MAX_JOBS_PER_CORE
+    (std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
+        * MAX_JOBS_PER_CORE)
+        .max(MIN_JOBS_CAP)
 }
 
 /// Checks `--jobs`: at least 1 and at most [`max_jobs`].
@@ -535,8 +543,8 @@ pub fn check_jobs(jobs: Option<usize>) -> Result<(), ScenarioError> {
             "",
             format!(
                 "expected 1 to {max} worker threads ({MAX_JOBS_PER_CORE} per core of this \
-                 machine's {}), found {jobs}",
-                max / MAX_JOBS_PER_CORE
+                 machine's {}, at least {MIN_JOBS_CAP}), found {jobs}",
+                std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get)
             ),
         )),
         _ => Ok(()),
