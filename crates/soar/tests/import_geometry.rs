@@ -170,3 +170,106 @@ fn bad_spans_exit_3_naming_the_option() {
         assert!(message.contains(expected), "{spans}: {message}");
     }
 }
+
+/// A geometry means one thing (docs/vlm.md, "Orientation"): the thesis UAV's wing listed tip
+/// first gives the CL of the wing listed root to tip (such a wing gave CL 0.067 against 0.469),
+/// exit 0 with a note; a mirrored wing across the symmetry plane is exit 3 naming the surface;
+/// a span that would pass the panel limit names `--spans` and ends (1e300 hung).
+#[test]
+fn reversed_and_crossing_wings_and_huge_spans() {
+    let dir = common::scratch_dir("import-geometry", "hostile");
+    let original = workspace_root().join("aircraft-data/geometry/thesis-uav.ron");
+    let text = std::fs::read_to_string(&original).unwrap();
+    // The wing's sections: the first `sections: [` of the file, to its closing bracket.
+    let start = text.find("sections: [").unwrap();
+    let end = start + text[start..].find("\n            ],").unwrap();
+    let wing =
+        |sections: &str| format!("{}sections: [\n{sections}{}", &text[..start], &text[end..]);
+    let section = |y: &str, control: &str| {
+        format!(
+            "                (leading_edge_m: (0.481584, {y}, 0.0), chord_m: 0.3048, camber: Naca4(\"2412\"){control}),\n"
+        )
+    };
+    let aileron = |gain: &str| {
+        format!(
+            ", control: Some((name: \"aileron\", hinge_chord_fraction: 0.75, gain: {gain}, symmetric: false))"
+        )
+    };
+    let root_first = wing(&format!(
+        "{}{}{}",
+        section("0.0", ""),
+        section("0.73152", &aileron("1.0")),
+        section("1.2192", "")
+    ));
+    // Tip first: the aileron on the outer interval, now from the tip's section, its hinge line
+    // (and so its gain) reversed.
+    let tip_first = wing(&format!(
+        "{}{}{}",
+        section("1.2192", &aileron("-1.0")),
+        section("0.73152", ""),
+        section("0.0", "")
+    ));
+    let crossing = wing(&format!(
+        "{}{}{}",
+        section("-0.5", ""),
+        section("0.73152", &aileron("1.0")),
+        section("1.2192", "")
+    ));
+    let import = |name: &str, geometry: &str, spans: Option<&str>| {
+        let path = dir.join(format!("{name}.ron"));
+        std::fs::write(&path, geometry).unwrap();
+        let out = dir.join(format!("{name}-out.ron"));
+        let mut args = vec![
+            "import".to_owned(),
+            "geometry".to_owned(),
+            path.to_str().unwrap().to_owned(),
+            "--out".to_owned(),
+            out.to_str().unwrap().to_owned(),
+            "--force".to_owned(),
+        ];
+        if let Some(s) = spans {
+            args.extend(["--spans".to_owned(), s.to_owned()]);
+        }
+        let refs: Vec<&str> = args.iter().map(String::as_str).collect();
+        soar(&refs)
+    };
+    let summary = |output: &Output| {
+        let stdout = String::from_utf8_lossy(&output.stdout).into_owned();
+        let at = stdout
+            .find("CL ")
+            .unwrap_or_else(|| panic!("no CL in {stdout}"));
+        stdout[at..].to_owned()
+    };
+    let reference = import("root-first", &root_first, None);
+    assert_eq!(reference.status.code(), Some(0), "{}", stderr(&reference));
+    assert!(
+        summary(&reference).starts_with("CL 0.1"),
+        "{}",
+        summary(&reference)
+    );
+    let out = import("tip-first", &tip_first, None);
+    assert_eq!(out.status.code(), Some(0), "{}", stderr(&out));
+    // CL, CL_alpha, Cm_alpha and the span efficiency, as printed.
+    assert_eq!(summary(&out), summary(&reference));
+    assert!(
+        stderr(&out).contains("surfaces[0] ('wing')") && stderr(&out).contains("reverse order"),
+        "{}",
+        stderr(&out)
+    );
+    let out = import("crossing", &crossing, None);
+    let message = stderr(&out);
+    assert_eq!(out.status.code(), Some(3), "{message}");
+    assert!(
+        message.contains("surfaces[0].mirror") && message.contains("'wing'"),
+        "{message}"
+    );
+    for spans in ["2.4384,1e300", "2.4384,300"] {
+        let out = import("spans", &text, Some(spans));
+        let message = stderr(&out);
+        assert_eq!(out.status.code(), Some(3), "{spans}: {message}");
+        assert!(
+            message.contains("--spans") && message.contains("panels"),
+            "{spans}: {message}"
+        );
+    }
+}

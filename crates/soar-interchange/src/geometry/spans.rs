@@ -271,10 +271,20 @@ fn sample_span(g: &GeometryFile, span_m: f64, origin: &str) -> Result<SpanData, 
             origin,
             SPANS_FIELD,
             format!(
-                "wingspans whose lattice has at most {} panels: at {span_m} m the wing '{}' keeps its panel density with {} spanwise panels a side, {panels} panels in all (fewer spanwise_panels, or a shorter span)",
+                "wingspans whose lattice has at most {} panels: at {} m the wing '{}' keeps its panel density with {} spanwise panels a side, {} panels in all (fewer spanwise_panels, or a shorter span)",
                 soar_vlm::MAX_PANELS,
+                if span_m.abs() >= 1e6 {
+                    format!("{span_m:e}")
+                } else {
+                    format!("{span_m}")
+                },
                 gb.surfaces[wing].name,
-                gb.surfaces[wing].spanwise_panels
+                gb.surfaces[wing].spanwise_panels,
+                if panels == usize::MAX {
+                    "more than 10^19".to_owned()
+                } else {
+                    panels.to_string()
+                }
             ),
         ));
     }

@@ -41,6 +41,16 @@ fn import_geometry(args: &GeometryArgs) -> Result<(), Failure> {
     use soar_interchange::geometry::{GeometryFile, convert_geometry};
     let geometry = GeometryFile::read(&args.file).map_err(input)?;
     let origin = args.file.display().to_string();
+    // Near the panel limit the factorisation takes seconds: say so before it starts (the
+    // largest span has the most panels).
+    let spans: Vec<f64> = args
+        .spans
+        .iter()
+        .filter_map(|s| parse_span_m(s).ok())
+        .collect();
+    if let Some(warning) = soar_interchange::geometry::panel_warning(&geometry, &spans) {
+        eprintln!("soar: import geometry: warning: {origin}: {warning}");
+    }
     if !args.spans.is_empty() {
         return import_geometry_spans(args, &geometry, &origin);
     }
