@@ -192,7 +192,8 @@ class DynamicSoaringEnv(gym.Env):
             logarithmic shear, scenarios/sachs-albatross-log-shear.ron).
         set: Overrides of the scenario, as for :func:`soar.load`.
         control_step_s: Duration an action is held, s.
-        substep_s: RK4 sub-step, s (default 0.05: two per 0.1-s control step).
+        substep_s: RK4 sub-step, s (default 0.05: two per 0.1-s control step; at most 10^5
+            sub-steps per control step).
         time_limit_s: Truncation time, s (default: the scenario's ``duration_s``).
         reward: ``"energy"`` or ``"progress"``.
         progress_bearing_deg: Direction of progress for ``"progress"``, degrees from north.
@@ -303,8 +304,8 @@ class DynamicSoaringVectorEnv(VectorEnv):
     """``num_envs`` point-mass aircraft stepped together in Rust (parallel with rayon, the GIL
     released), with Gymnasium's next-step autoreset: the step after a sub-environment's episode
     ended resets it, ignores its action and returns its reset observation with reward 0 and both
-    flags False. Sub-environment ``i`` is seeded with ``seed + i``. Takes the arguments of
-    :class:`DynamicSoaringEnv`."""
+    flags False. Sub-environment ``i`` is seeded with ``seed + i``. ``num_envs`` is 1 to 16384
+    (``ValueError`` otherwise). Takes the arguments of :class:`DynamicSoaringEnv`."""
 
     metadata: Dict[str, Any] = {"render_modes": [], "autoreset_mode": None}
 

@@ -147,3 +147,17 @@ def test_a_rust_panic_is_a_scenario_error_not_a_panic_exception():
     assert "boom" in str(caught.value) and "bug" in str(caught.value)
     # Still usable after the panic.
     assert soar.check(SACHS)[0] == "scenario"
+
+
+def test_a_sub_step_that_would_never_return_is_refused():
+    for kwargs in [{"substep_s": 1e-12}, {"control_step_s": 1e9}]:
+        with pytest.raises(soar.ScenarioError, match="substep_s"):
+            DynamicSoaringEnv(scenario=SACHS, **kwargs)
+    with pytest.raises(soar.ScenarioError, match="substep_s"):
+        DynamicSoaring6DoFEnv(scenario=THESIS, substep_s=1e-12)
+
+
+def test_a_vector_env_too_large_to_allocate_is_refused():
+    for count in [0, 10**9]:
+        with pytest.raises(ValueError, match="num_envs"):
+            DynamicSoaringVectorEnv(num_envs=count, scenario=SACHS)

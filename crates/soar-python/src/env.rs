@@ -31,6 +31,16 @@ pub const WIND_OBSERVATION_LEN: usize = BASE_OBSERVATION_LEN + 4;
 /// Length of the action: lift coefficient and bank rate, each in [-1, 1].
 pub const ACTION_LEN: usize = 2;
 
+/// Most RK4 sub-steps in one control step (assumed: 10⁵ sub-steps of the 6-DoF model take
+/// about 0.2 s here, already far slower than an agent can use; a sub-step of `1e-12` for
+/// `1e-2` would never return).
+pub const MAX_SUBSTEPS_PER_STEP: f64 = 1e5;
+
+/// Most aircraft in one vector environment (assumed: each holds its own scenario, airframe and
+/// state, tens of kilobytes; 16 384 is beyond any batch a learner steps, and `num_envs=10**9`
+/// would abort the interpreter on the allocation).
+pub const MAX_VECTOR_ENVS: usize = 16_384;
+
 /// Default RK4 sub-step, s: two steps per 0.1-s control step. Assumed, because the point mass's
 /// fastest motion (the γ response to a CL step) takes seconds; measured: soar's cycle expert
 /// flying 300 s in the thesis' wind ends at 4011 J with 0.05-s sub-steps against 4032 J with the
@@ -151,8 +161,26 @@ impl EnvConfig {
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
-                return Err(invalid(loaded, field, "expected a finite number > 0"));
+                return Err(invalid(
+                    loaded,
+                    field,
+                    &format!("expected a finite number > 0, found {value}"),
+                ));
             }
+        }
+        // As `step` counts them.
+        let substeps = (self.control_step_s / self.substep_s - 1e-9).ceil();
+        if substeps > MAX_SUBSTEPS_PER_STEP {
+            return Err(invalid(
+                loaded,
+                "substep_s",
+                &format!(
+                    "expected at most {MAX_SUBSTEPS_PER_STEP:.0e} RK4 sub-steps per control step: control_step_s {} s / substep_s {} s is {substeps:.3e} (a sub-step of at least {:.3e} s)",
+                    self.control_step_s,
+                    self.substep_s,
+                    self.control_step_s / MAX_SUBSTEPS_PER_STEP
+                ),
+            ));
         }
         // Named as the Python constructor's arguments (the heading in degrees, as given).
         let non_negative = [
@@ -1045,5 +1073,29 @@ mod tests {
         };
         let message = refused(config, loaded);
         assert!(message.contains("found -10"), "{message}");
+    }
+
+    /// A sub-step of 1e-12 s (or a control step of 1e9 s) would take 10^11 sub-steps per step
+    /// and never return: refused naming `substep_s`.
+    #[test]
+    fn a_sub_step_count_that_would_never_return_is_refused() {
+        let loaded = sachs(&[]);
+        for (control_step_s, substep_s) in [(0.1, 1e-12), (1e9, 0.05)] {
+            let config = EnvConfig {
+                control_step_s,
+                substep_s,
+                ..EnvConfig::for_scenario(&loaded)
+            };
+            let message = refused(config, loaded.clone());
+            assert!(
+                message.contains("substep_s") && message.contains("sub-steps"),
+                "{message}"
+            );
+        }
+        let config = EnvConfig {
+            substep_s: 1e-6,
+            ..EnvConfig::for_scenario(&loaded)
+        };
+        assert!(PointMassEnv::new(loaded, config).is_ok());
     }
 }

@@ -14,7 +14,7 @@ use soar_guidance::{
 use soar_scenario::ScenarioError as RustError;
 use soar_scenario::schema::ModelSpec;
 
-use crate::env::{ACTION_LEN, EnvConfig, PointMassEnv, Reward, VecPointMassEnv};
+use crate::env::{ACTION_LEN, EnvConfig, MAX_VECTOR_ENVS, PointMassEnv, Reward, VecPointMassEnv};
 use crate::env6::{SIX_DOF_SUBSTEP_S, SixDofEnv};
 use crate::py_api::{Scenario, guard, to_py};
 
@@ -225,8 +225,10 @@ impl VecPointMassEnvCore {
     /// `count` copies of `env`'s aircraft.
     #[new]
     fn new(env: &PointMassEnvCore, count: usize) -> PyResult<Self> {
-        if count == 0 {
-            return Err(PyValueError::new_err("expected num_envs >= 1"));
+        if count == 0 || count > MAX_VECTOR_ENVS {
+            return Err(PyValueError::new_err(format!(
+                "num_envs: expected 1 to {MAX_VECTOR_ENVS} aircraft, found {count}"
+            )));
         }
         Ok(Self {
             observation_len: env.inner.config().observation_len(),
