@@ -26,9 +26,12 @@ pub(crate) struct BenchArgs {
     filter: Option<String>,
     /// Instead of the criterion benches: soar beside JSBSim (`--jsbsim`, [`crate::jsbsim`]).
     pub(crate) jsbsim: bool,
+    /// Instead of the criterion benches: `soar optimize` beside yapss on Zhao's loop (`--yapss`,
+    /// [`crate::yapss`]).
+    pub(crate) yapss: bool,
     /// Alternate with this revision's benches (`--against REV`, [`crate::against`]).
     against: Option<String>,
-    /// Rounds of `--against` (default [`DEFAULT_ROUNDS`]).
+    /// Rounds of `--against` and `--yapss` (default [`DEFAULT_ROUNDS`]).
     rounds: Option<usize>,
 }
 
@@ -47,6 +50,7 @@ impl BenchArgs {
             packages: Vec::new(),
             filter: None,
             jsbsim: false,
+            yapss: false,
             against: None,
             rounds: None,
         };
@@ -64,18 +68,26 @@ impl BenchArgs {
                 "--baseline" => parsed.baseline = Some(value("a baseline name")?),
                 "-p" | "--package" => parsed.packages.push(value("a package name")?),
                 "--jsbsim" => parsed.jsbsim = true,
+                "--yapss" => parsed.yapss = true,
                 "--against" => parsed.against = Some(value("a revision")?),
                 "--rounds" => parsed.rounds = Some(rounds(&value("a number of rounds")?)?),
                 other if other.starts_with('-') => bail!(
                     "bench: unknown option `{other}`; expected --warm-up S, --measurement S, \
                      --save-baseline NAME, --baseline NAME, --against REV, --rounds N, \
-                     -p PACKAGE, --jsbsim or a name filter"
+                     -p PACKAGE, --jsbsim, --yapss [--rounds N] or a name filter"
                 ),
                 other => parsed.filter = Some(other.to_owned()),
             }
         }
         if parsed.jsbsim && args.len() > 1 {
             bail!("bench: --jsbsim takes no other option (it times whole runs, not criterion)");
+        }
+        let rounds_given = 2 * usize::from(parsed.rounds.is_some());
+        if parsed.yapss && args.len() > 1 + rounds_given {
+            bail!(
+                "bench: --yapss takes no other option than --rounds N (it times whole processes, \
+                 not criterion)"
+            );
         }
         if parsed.save_baseline.is_some() && parsed.baseline.is_some() {
             bail!("bench: give --save-baseline or --baseline, not both");
@@ -87,8 +99,8 @@ impl BenchArgs {
                  baseline: give --against or --save-baseline/--baseline"
             );
         }
-        if parsed.rounds.is_some() && parsed.against.is_none() {
-            bail!("bench: --rounds counts the rounds of --against REV");
+        if parsed.rounds.is_some() && parsed.against.is_none() && !parsed.yapss {
+            bail!("bench: --rounds counts the rounds of --against REV or --yapss");
         }
         Ok(parsed)
     }
@@ -108,7 +120,7 @@ impl BenchArgs {
         self.filter.as_deref()
     }
 
-    /// Rounds of `--against`.
+    /// Rounds of `--against` and `--yapss`.
     pub(crate) fn rounds(&self) -> usize {
         self.rounds.unwrap_or(DEFAULT_ROUNDS)
     }
@@ -163,6 +175,103 @@ pub(crate) fn target_dir(root: &Path) -> PathBuf {
     std::env::var_os("CARGO_TARGET_DIR").map_or_else(|| root.join("target"), PathBuf::from)
 }
 
+/// `cargo build --release --package soar` (a no-op when it is up to date), and the binary.
+pub(crate) fn build_soar(root: &Path) -> Result<PathBuf> {
+    println!("+ cargo build --release --package soar");
+    let status = Command::new("cargo")
+        .args(["build", "--release", "--package", "soar"])
+        .current_dir(root)
+        .status()
+        .context("could not start `cargo build`")?;
+    if !status.success() {
+        bail!("`cargo build --release --package soar` failed ({status})");
+    }
+    Ok(target_dir(root).join("release/soar"))
+}
+
+/// The Python of the virtual environment `target/<venv>`, created with `python3 -m venv` and
+/// given `package` from PyPI on first use; `module` is what must import for it to count as
+/// installed.
+pub(crate) fn venv_python(root: &Path, venv: &str, package: &str, module: &str) -> Result<PathBuf> {
+    let venv = root.join("target").join(venv);
+    let python = venv.join("bin/python");
+    let imports = |python: &Path| {
+        Command::new(python)
+            .args(["-c", &format!("import {module}")])
+            .status()
+            .is_ok_and(|s| s.success())
+    };
+    if python.is_file() && imports(&python) {
+        return Ok(python);
+    }
+    println!("+ python3 -m venv {}", venv.display());
+    let status = Command::new("python3")
+        .args(["-m", "venv"])
+        .arg(&venv)
+        .status()
+        .context("could not start `python3 -m venv` (is Python 3 with venv installed?)")?;
+    if !status.success() {
+        bail!("`python3 -m venv {}` failed ({status})", venv.display());
+    }
+    println!("+ {} -m pip install {package}", python.display());
+    let status = Command::new(&python)
+        .args(["-m", "pip", "install", "--quiet", package])
+        .status()
+        .context("could not start pip in the virtual environment")?;
+    if !status.success() || !imports(&python) {
+        bail!("`pip install {package}` failed ({status}): {package} comes from PyPI");
+    }
+    Ok(python)
+}
+
+/// The commit checked out (`git rev-parse HEAD`) and whether the working tree differs from it
+/// (`git status --porcelain` prints anything): what the timed binary was built from.
+pub(crate) fn head_commit(root: &Path) -> (String, bool) {
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .args(args)
+            .current_dir(root)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_owned())
+    };
+    let commit = git(&["rev-parse", "HEAD"]).unwrap_or_else(|| "unknown".to_owned());
+    let dirty =
+        git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+    (commit, dirty)
+}
+
+/// Seconds since the Unix epoch, now.
+pub(crate) fn unix_now_s() -> u64 {
+    SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs())
+}
+
+/// A Unix time as `YYYY-MM-DDTHH:MM:SSZ` (UTC; the proleptic Gregorian calendar of days since
+/// 1970-01-01, Howard Hinnant's `civil_from_days`).
+pub(crate) fn utc_date(unix_s: u64) -> String {
+    let days = (unix_s / 86_400) as i64;
+    let seconds = unix_s % 86_400;
+    let z = days + 719_468;
+    let era = z.div_euclid(146_097);
+    let day_of_era = z.rem_euclid(146_097);
+    let year_of_era =
+        (day_of_era - day_of_era / 1460 + day_of_era / 36_524 - day_of_era / 146_096) / 365;
+    let day_of_year = day_of_era - (365 * year_of_era + year_of_era / 4 - year_of_era / 100);
+    let mp = (5 * day_of_year + 2) / 153;
+    let day = day_of_year - (153 * mp + 2) / 5 + 1;
+    let month = if mp < 10 { mp + 3 } else { mp - 9 };
+    let year = year_of_era + era * 400 + i64::from(month <= 2);
+    format!(
+        "{year:04}-{month:02}-{day:02}T{:02}:{:02}:{:02}Z",
+        seconds / 3600,
+        seconds / 60 % 60,
+        seconds % 60
+    )
+}
+
 fn rounds(text: &str) -> Result<usize> {
     match text.parse::<usize>() {
         Ok(n) if n >= 1 => Ok(n),
@@ -180,6 +289,9 @@ fn seconds(option: &str, text: &str) -> Result<f64> {
 pub(crate) fn run(root: &Path, args: &BenchArgs) -> Result<()> {
     if args.jsbsim {
         return crate::jsbsim::run(root);
+    }
+    if args.yapss {
+        return crate::yapss::run(root, args.rounds());
     }
     if let Some(rev) = &args.against {
         return crate::against::run(root, args, rev);
@@ -391,6 +503,26 @@ mod tests {
         assert!(parse(&["--against", "main", "--rounds", "0"]).is_err());
         assert!(parse(&["--rounds", "3"]).is_err());
         assert!(parse(&["--against", "main", "--baseline", "b"]).is_err());
+    }
+
+    #[test]
+    fn yapss_takes_rounds_and_nothing_else() {
+        let a = parse(&["--yapss"]).unwrap();
+        assert!(a.yapss && !a.jsbsim);
+        assert_eq!(a.rounds(), DEFAULT_ROUNDS);
+        assert_eq!(parse(&["--yapss", "--rounds", "3"]).unwrap().rounds(), 3);
+        assert_eq!(parse(&["--rounds", "3", "--yapss"]).unwrap().rounds(), 3);
+        assert!(parse(&["--yapss", "--rounds", "0"]).is_err());
+        assert!(parse(&["--yapss", "rk4"]).is_err());
+        assert!(parse(&["--yapss", "--jsbsim"]).is_err());
+        assert!(parse(&["--yapss", "--against", "main"]).is_err());
+    }
+
+    #[test]
+    fn dates_are_utc_calendar_dates() {
+        assert_eq!(utc_date(0), "1970-01-01T00:00:00Z");
+        assert_eq!(utc_date(951_782_400), "2000-02-29T00:00:00Z");
+        assert_eq!(utc_date(1_798_462_454), "2026-12-28T12:54:14Z");
     }
 
     #[test]

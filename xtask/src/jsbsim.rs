@@ -16,13 +16,13 @@
 //! result goes to `target/jsbsim-bench/results.json`, from which the validation report's
 //! section 7 takes its "soar / JSBSim" rows.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 use std::time::{Instant, SystemTime, UNIX_EPOCH};
 
 use anyhow::{Context, Result, bail};
 
-use crate::bench::{median, target_dir};
+use crate::bench::{build_soar, median, venv_python};
 
 /// Runs of each program; the medians are reported. More than the five the speed target names: on
 /// this project's 2-core VM, whose speed moves by a third within seconds, the whole-process ratio
@@ -117,39 +117,6 @@ fn pair_ratio_ranges(soar: &[Timing], jsbsim: &[Timing]) -> ([f64; 2], [f64; 2])
     )
 }
 
-/// The virtual environment's Python, created and given `jsbsim` on first use.
-fn venv_python(root: &Path) -> Result<PathBuf> {
-    let venv = root.join("target/jsbsim-venv");
-    let python = venv.join("bin/python");
-    let has_jsbsim = |python: &Path| {
-        Command::new(python)
-            .args(["-c", "import jsbsim"])
-            .status()
-            .is_ok_and(|s| s.success())
-    };
-    if python.is_file() && has_jsbsim(&python) {
-        return Ok(python);
-    }
-    println!("+ python3 -m venv {}", venv.display());
-    let status = Command::new("python3")
-        .args(["-m", "venv"])
-        .arg(&venv)
-        .status()
-        .context("could not start `python3 -m venv` (is Python 3 with venv installed?)")?;
-    if !status.success() {
-        bail!("`python3 -m venv {}` failed ({status})", venv.display());
-    }
-    println!("+ {} -m pip install jsbsim", python.display());
-    let status = Command::new(&python)
-        .args(["-m", "pip", "install", "--quiet", "jsbsim"])
-        .status()
-        .context("could not start pip in the virtual environment")?;
-    if !status.success() || !has_jsbsim(&python) {
-        bail!("`pip install jsbsim` failed ({status}): JSBSim comes from PyPI");
-    }
-    Ok(python)
-}
-
 fn time_jsbsim(python: &Path, driver: &Path) -> Result<(Timing, serde_json::Value)> {
     let started = Instant::now();
     let output = Command::new(python)
@@ -228,17 +195,8 @@ pub(crate) fn machine() -> String {
 
 pub(crate) fn run(root: &Path) -> Result<()> {
     let machine = machine();
-    let python = venv_python(root)?;
-    println!("+ cargo build --release --package soar");
-    let status = Command::new("cargo")
-        .args(["build", "--release", "--package", "soar"])
-        .current_dir(root)
-        .status()
-        .context("could not start `cargo build`")?;
-    if !status.success() {
-        bail!("`cargo build --release --package soar` failed ({status})");
-    }
-    let soar = target_dir(root).join("release/soar");
+    let python = venv_python(root, "jsbsim-venv", "jsbsim", "jsbsim")?;
+    let soar = build_soar(root)?;
     let scratch = root.join("target/jsbsim-bench");
     std::fs::create_dir_all(&scratch).with_context(|| format!("creating {}", scratch.display()))?;
     let driver = scratch.join("c172x_autopilot.py");

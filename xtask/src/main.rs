@@ -11,15 +11,21 @@
 //! - `cargo xtask bench` runs the criterion benches with short warm-up and measurement times and
 //!   prints name, median and change against the baseline; `cargo xtask bench --jsbsim` times
 //!   `soar run` beside JSBSim's c172x instead (`jsbsim.rs`); `cargo xtask bench --against REV`
-//!   alternates the benches with those of another revision, bench by bench (`against.rs`).
+//!   alternates the benches with those of another revision, bench by bench (`against.rs`);
+//!   `cargo xtask bench --yapss` times `soar optimize` beside yapss's dynamic-soaring example on
+//!   Zhao's loop (`yapss.rs`).
+//! - `cargo xtask optimize-matrix` runs `soar optimize` on every shipped scenario × objective ×
+//!   turn under a watchdog and records how each ended (`optimize_matrix.rs`).
 
 mod against;
 mod bench;
 mod jsbsim;
+mod optimize_matrix;
 mod plot;
 #[cfg(test)]
 mod tidy;
 mod validate;
+mod yapss;
 
 use std::process::Command;
 
@@ -71,7 +77,18 @@ tasks:
   bench --jsbsim              time `soar run` of the thesis scenario beside JSBSim's c172x under
                               its autopilot (pip-installed into target/jsbsim-venv), median of
                               11 each, whole process and loop only; writes
-                              target/jsbsim-bench/results.json for the report's section 7";
+                              target/jsbsim-bench/results.json for the report's section 7
+  bench --yapss [--rounds N]  time the `soar optimize` process on Zhao's loop beside yapss's own
+                              dynamic_soaring example (LGL 50 × 6, IPOPT; pip-installed into
+                              target/yapss-venv), alternating for N rounds (default 7); writes
+                              target/bench-yapss/results.json for the report's section 7
+  optimize-matrix [--time-limit S] [--jobs N] [--filter SUBSTRING]...
+                              the release `soar optimize` on every scenarios/*.ron (or those
+                              whose name contains a SUBSTRING) × min-wind, progress:upwind,
+                              energy × weave, loop under a 90-s watchdog, N cases at a time
+                              (default 1); prints each case's exit code, wall time and result
+                              and writes target/optimize-matrix/results.json for the report's
+                              section 7";
 
 fn main() -> std::process::ExitCode {
     // The error chain in one message, without a backtrace even when RUST_BACKTRACE is set.
@@ -93,6 +110,10 @@ fn run_task() -> Result<()> {
             validate::ValidateArgs::parse(&args[1..])?,
         ),
         Some("bench") => bench::run(&workspace_root(), &bench::BenchArgs::parse(&args[1..])?),
+        Some("optimize-matrix") => optimize_matrix::run(
+            &workspace_root(),
+            &optimize_matrix::MatrixArgs::parse(&args[1..])?,
+        ),
         Some("help" | "--help" | "-h") | None => {
             println!("{HELP}");
             Ok(())
@@ -147,6 +168,20 @@ mod tests {
     fn help_states_the_default_rounds() {
         let flat = HELP.split_whitespace().collect::<Vec<_>>().join(" ");
         let stated = format!("for N rounds (default {})", bench::DEFAULT_ROUNDS);
+        assert!(flat.contains(&stated), "help lacks `{stated}`: {flat}");
+    }
+
+    /// The help states the optimize matrix as the task runs it: its objectives, turns and
+    /// watchdog.
+    #[test]
+    fn help_states_the_optimize_matrix() {
+        let flat = HELP.split_whitespace().collect::<Vec<_>>().join(" ");
+        let stated = format!(
+            "{} × {} under a {:.0}-s watchdog",
+            optimize_matrix::OBJECTIVES.join(", "),
+            optimize_matrix::TURNS.join(", "),
+            optimize_matrix::WATCHDOG_S
+        );
         assert!(flat.contains(&stated), "help lacks `{stated}`: {flat}");
     }
 

@@ -23,12 +23,22 @@ fn help_lists_every_task() {
         "bench",
         "bench --against",
         "bench --jsbsim",
+        "bench --yapss",
+        "optimize-matrix",
     ] {
         assert!(
             text.contains(&format!("  {task} ")),
             "help lacks `{task}`:\n{text}"
         );
     }
+}
+
+#[test]
+fn optimize_matrix_refuses_a_bad_option_before_building() {
+    let output = xtask(&["optimize-matrix", "--jobs", "0"]);
+    assert_eq!(output.status.code(), Some(1));
+    let text = String::from_utf8(output.stderr).unwrap();
+    assert!(text.contains("--jobs expects a whole number"), "{text}");
 }
 
 #[test]
