@@ -10,6 +10,9 @@
 //! - criterion benches beside the same benches of an earlier revision, alternating: the time
 //!   ratios `cargo xtask bench --against REV` wrote to `target/bench-against/results.json` (a
 //!   speed-up that the machine's drift between two separate runs cannot fake);
+//! - `soar optimize` on every shipped scenario × objective × turn (`cargo xtask optimize-matrix`)
+//!   and beside yapss on Zhao's loop (`cargo xtask bench --yapss`), from their results.json
+//!   under `target/` ([`optimize_rows`]);
 //! - how the cost grows with the simulated duration (the thesis' log-shear run at three
 //!   durations) and with parallel sweep cases (`soar_research::sweep` with 1 and 2 jobs, beside two
 //!   independent one-job sweeps of half the cases each: the machine's own ceiling).
@@ -20,6 +23,8 @@ use std::time::{Instant, SystemTime};
 use soar_research::sweep::{ParamRange, SweepOptions, SweepPlan, sweep};
 
 use crate::report::{Digits, Figure, Row, Section, Series};
+
+mod optimize_rows;
 use crate::{ValidationError, load, run};
 
 const LOG_SHEAR: &str = "scenarios/thesis-albatross-uav-log-shear.ron";
@@ -158,6 +163,8 @@ pub fn section(root: &Path, scratch_dir: &Path) -> Result<Section, ValidationErr
     let mut rows = criterion_rows(root);
     rows.extend(against_rows(root));
     rows.extend(jsbsim_rows(root));
+    rows.extend(optimize_rows::yapss_rows(root));
+    rows.extend(optimize_rows::matrix_rows(root));
     rows.extend(python_env_rows(root));
     rows.extend(scenario_rows(root)?);
     let (duration_rows, duration_figure) = duration_rows(root)?;
