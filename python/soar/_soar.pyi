@@ -20,7 +20,7 @@ class OutputError(SoarError):
 class InternalError(ScenarioError):
     """A Rust panic inside soar, caught: a bug, not bad input (never a PanicException)."""
 
-def _panic_for_test(message: str) -> None: ...
+def _panic_for_test(message: str, detached: bool = False) -> None: ...
 
 Column = Union[npt.NDArray[np.float64], List[str]]
 

@@ -141,10 +141,11 @@ def test_a_6dof_randomisation_that_cannot_trim_is_refused_at_construction():
 
 def test_a_rust_panic_is_a_scenario_error_not_a_panic_exception():
     assert issubclass(soar.InternalError, soar.ScenarioError)
-    with pytest.raises(soar.ScenarioError) as caught:
-        soar._soar._panic_for_test("boom")
-    assert isinstance(caught.value, soar.InternalError)
-    assert "boom" in str(caught.value) and "bug" in str(caught.value)
+    for detached in [False, True]:
+        with pytest.raises(soar.ScenarioError) as caught:
+            soar._soar._panic_for_test("boom", detached=detached)
+        assert isinstance(caught.value, soar.InternalError)
+        assert "boom" in str(caught.value) and "bug" in str(caught.value)
     # Still usable after the panic.
     assert soar.check(SACHS)[0] == "scenario"
 

@@ -54,10 +54,18 @@ pub(crate) fn guard<T>(f: impl FnOnce() -> PyResult<T>) -> PyResult<T> {
     }
 }
 
-/// Panics with `message` inside [`guard`]: the test of the panic path (python/tests), private.
+/// Panics with `message` inside [`guard`] (with the GIL released when `detached`, as `run` and
+/// `sweep` fly): the test of the panic path (python/tests), private.
 #[pyfunction]
-fn _panic_for_test(message: String) -> PyResult<()> {
-    guard(|| -> PyResult<()> { panic!("{message}") })
+#[pyo3(signature = (message, detached = false))]
+fn _panic_for_test(py: Python<'_>, message: String, detached: bool) -> PyResult<()> {
+    guard(|| -> PyResult<()> {
+        if detached {
+            py.detach(|| panic!("{message}"))
+        } else {
+            panic!("{message}")
+        }
+    })
 }
 
 /// The CLI's report of an error: its message and each cause not already contained in it
