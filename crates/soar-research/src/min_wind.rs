@@ -165,16 +165,9 @@ pub fn sustains(summary: &RunSummary, cycles: usize, margin_fraction: f64) -> Re
     Ok(())
 }
 
-/// Runs the bisection on the scenario file `path`. `log` is told of each evaluation.
-///
-/// # Errors
-/// Bad options, a scenario that does not load with the parameter set, or a bracket whose `hi` does
-/// not sustain or whose `lo` does (the message gives both evaluations).
-pub fn min_wind(
-    path: &Path,
-    options: &MinWindOptions,
-    log: &mut dyn FnMut(&Evaluation),
-) -> Result<MinWindResult, ScenarioError> {
+/// Checks the options that need no run: each error names its option. Returns the searched
+/// parameter's path segments.
+fn check_options(options: &MinWindOptions) -> Result<Vec<String>, ScenarioError> {
     let bad = |field: &str, message: &str| ScenarioError::invalid("min-wind", field, message);
     if !(options.lo.is_finite()
         && options.hi.is_finite()
@@ -250,6 +243,20 @@ pub fn min_wind(
             ),
         ));
     }
+    Ok(path_segments)
+}
+
+/// Runs the bisection on the scenario file `path`. `log` is told of each evaluation.
+///
+/// # Errors
+/// Bad options, a scenario that does not load with the parameter set, or a bracket whose `hi` does
+/// not sustain or whose `lo` does (the message gives both evaluations).
+pub fn min_wind(
+    path: &Path,
+    options: &MinWindOptions,
+    log: &mut dyn FnMut(&Evaluation),
+) -> Result<MinWindResult, ScenarioError> {
+    let path_segments = check_options(options)?;
     let text = soar_aero::read_text_file(path).map_err(|source| ScenarioError::Read {
         path: path.to_owned(),
         source,

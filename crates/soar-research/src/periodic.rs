@@ -363,19 +363,8 @@ fn limit_violation(
     }
 }
 
-/// Solves for the initial height and flight-path mean (and, for a bank schedule, the bank mean)
-/// that make the scenario's scheduled cycle periodic (see the module docs).
-///
-/// # Errors
-/// The scenario is not a point-mass `Scheduled` scenario; a cycle ends before its period (ground
-/// contact, numerical failure) during the iteration; Newton does not converge within
-/// `max_iterations`.
-pub fn close_scheduled_cycle(
-    loaded: &LoadedScenario,
-    options: &PeriodicOptions,
-) -> Result<PeriodicCycle, ScenarioError> {
-    let path = loaded.path.as_path();
-    let field = "model.controller";
+/// Checks the options that need no run, each error naming the command's option.
+fn check_options(options: &PeriodicOptions) -> Result<(), ScenarioError> {
     if !(options.tolerance.is_finite() && options.tolerance >= MIN_TOLERANCE) {
         return Err(ScenarioError::invalid(
             "periodic",
@@ -397,6 +386,23 @@ pub fn close_scheduled_cycle(
             ),
         ));
     }
+    Ok(())
+}
+
+/// Solves for the initial height and flight-path mean (and, for a bank schedule, the bank mean)
+/// that make the scenario's scheduled cycle periodic (see the module docs).
+///
+/// # Errors
+/// The scenario is not a point-mass `Scheduled` scenario; a cycle ends before its period (ground
+/// contact, numerical failure) during the iteration; Newton does not converge within
+/// `max_iterations`.
+pub fn close_scheduled_cycle(
+    loaded: &LoadedScenario,
+    options: &PeriodicOptions,
+) -> Result<PeriodicCycle, ScenarioError> {
+    let path = loaded.path.as_path();
+    let field = "model.controller";
+    check_options(options)?;
     let ModelSpec::PointMass {
         controller: PointMassControllerSpec::Scheduled(config),
     } = &loaded.scenario.model
