@@ -48,7 +48,8 @@ pub use tabulated::{TabulatedPointMassControls, TabulatedPointMassSpec};
 pub use tracking::{
     CycleObjective, CycleRequest, CycleSource, CycleTracker, OptimalCycleSpec,
     PointMassCycleTracker, ReferenceCycle, ReferenceSample, SIX_DOF_ALPHA_MARGIN_DEG,
-    SIX_DOF_TURN_COORDINATION_S, SixDofCycleTracker, SixDofLift,
+    SIX_DOF_LIFT_MARGIN, SIX_DOF_TURN_COORDINATION_S, SixDofCycleTracker, SixDofLift,
+    TabulatedReference, TrackingGains,
 };
 pub use waypoint::{
     THESIS_CAPTURE_RADIUS_M, Waypoint, WaypointConfig, WaypointController, WaypointEnd,

@@ -20,16 +20,23 @@
 use std::fmt::Write as _;
 use std::path::Path;
 
+use std::path::PathBuf;
+
 use serde::Serialize;
-use soar_scenario::overrides::{Override, apply_overrides, ron_float};
-use soar_scenario::{LoadedScenario, RunOptions, ScenarioError, load_scenario_str};
-use soar_trajopt::{ClosureError, Objective, Solution};
+use soar_guidance::{
+    CycleObjective, OptimalCycleSpec, PointMassControllerSpec, TabulatedPointMassSpec,
+    TabulatedReference, TrackingGains,
+};
+use soar_scenario::overrides::{Override, ron_float};
+use soar_scenario::schema::ModelSpec;
+use soar_scenario::{LoadedScenario, RunOptions, Scenario, ScenarioError, load_scenario_str};
+use soar_trajopt::{ClosureError, Objective, Problem, Solution};
 
 /// The scenario-to-problem mapping and the solve, shared with the pipeline's tracking
 /// controllers (soar-scenario's `optimal` module).
 pub use soar_scenario::optimal::{
-    DEFAULT_LOAD_FACTOR_RANGE, OptimizeError, OptimizeRequest, optimize, problem, solve_options,
-    wind_reference,
+    DEFAULT_LOAD_FACTOR_RANGE, OptimizeError, OptimizeRequest, optimize, problem, scaled_wind,
+    solve_options, wind_reference,
 };
 
 /// `optimal.json`.
@@ -72,7 +79,7 @@ pub struct OptimalReport {
     pub net_velocity_ned_mps: [f64; 3],
     /// Its component towards where the wind comes from, m/s.
     pub net_upwind_mps: f64,
-    /// Its component 90° right of upwind, m/s.
+    /// Its component 90° right of downwind, m/s (summary.json's convention).
     pub net_crosswind_mps: f64,
     /// Air-relative energy gained over the cycle, J.
     pub energy_gain_per_cycle_j: f64,
@@ -86,15 +93,22 @@ pub struct OptimalReport {
     pub closure_error: ClosureError,
     /// The bound each closure error must meet.
     pub closure_tolerance: ClosureError,
-    /// The replay in soar's runner (`optimal.ron`, one period): how far it ends from its start.
+    /// The solves that led to the optimum (one, or a continuation's stages).
+    pub stages: Vec<soar_trajopt::Stage>,
+    /// The replay in soar's runner (`soar run optimal.ron`): how it ended.
     pub replay: Option<ReplayClosure>,
 }
 
-/// How far `soar run optimal.ron` ends from where it started, after one period.
+/// How `soar run optimal.ron` went: its ending, whether it sustained soaring, and how far it
+/// is from its start after one period.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ReplayClosure {
     /// Why the replay ended (`completed` unless it hit the ground or a limit).
     pub end_reason: &'static str,
+    /// summary.json's `sustained`.
+    pub sustained: bool,
+    /// Periods flown.
+    pub periods: f64,
     /// |h(T) − h(0)|, m.
     pub height_m: f64,
     /// |V(T) − V(0)|, m/s.
@@ -139,6 +153,7 @@ impl OptimalReport {
             solve_time_s: solution.solve_time_s,
             closure_error: solution.closure_error,
             closure_tolerance: solution.closure_tolerance,
+            stages: solution.stages.clone(),
             replay: None,
         }
     }
@@ -191,24 +206,57 @@ fn replay_period_s(loaded: &LoadedScenario) -> f64 {
     }
 }
 
-/// The `--set` overrides that turn `loaded`'s file into `optimal.ron`.
-pub fn replay_overrides(loaded: &LoadedScenario, solution: &Solution) -> Vec<Override> {
-    let history = &solution.history;
-    let list = |f: &dyn Fn(&soar_trajopt::Sample) -> f64| {
-        let cells: Vec<String> = history.iter().map(|s| ron_float(f(s))).collect();
-        format!("[{}]", cells.join(", "))
+/// The periods `soar run optimal.ron` flies by default: the summary judges a run sustained
+/// over at least four complete cycles, and its cycle detection (from one lowest point to the
+/// next) counts fewer cycles than periods flown (measured: six periods of Zhao's loop give five
+/// complete cycles, of Sachs' weave three; eight give Sachs the four, test
+/// `the_optimum_replays_in_soars_runner_and_is_sustained`).
+pub const DEFAULT_REPLAY_PERIODS: u32 = 8;
+
+/// How far below the optimum's own extremes the replay's stops sit: the floor by the height
+/// closure tolerance (1 % of the swing + 0.1 m), the load factor by 5 %, and the stall speed
+/// by 10 % of the optimum's lowest airspeed (assumed: a tracker's corrections stay inside).
+const REPLAY_LOAD_MARGIN: f64 = 1.05;
+const REPLAY_STALL_MARGIN: f64 = 0.9;
+
+/// `to` relative to the folder `from_dir` (both made absolute), e.g. `../aircraft-data/x.ron`;
+/// `to` as given when they share no root.
+pub fn relative_path(from_dir: &Path, to: &Path) -> PathBuf {
+    let (Ok(from), Ok(to_abs)) = (std::path::absolute(from_dir), std::path::absolute(to)) else {
+        return to.to_owned();
     };
-    let controller = format!(
-        "PointMass(controller: Table(time_s: {}, lift_coefficient: {}, bank_rad: {}, \
-         cycle_period_s: {}, period_s: {}))",
-        list(&|s| s.t_s),
-        list(&|s| s.lift_coefficient),
-        list(&|s| s.bank_rad),
-        ron_float(solution.period_s),
-        ron_float(replay_period_s(loaded))
-    );
-    // A solution always has its start (the collocation's first node); an empty history would
-    // be a solver bug, replayed here as a start at rest rather than a panic.
+    let from: Vec<_> = from.components().collect();
+    let target: Vec<_> = to_abs.components().collect();
+    let common = from.iter().zip(&target).take_while(|(a, b)| a == b).count();
+    if common == 0 {
+        return to_abs;
+    }
+    let mut out = PathBuf::new();
+    for _ in common..from.len() {
+        out.push("..");
+    }
+    for c in &target[common..] {
+        out.push(c.as_os_str());
+    }
+    out
+}
+
+/// optimal.ron as a scenario, built from the scenario as loaded (every `--set` applied, any
+/// wind and airframe): the point mass flying the optimum from its start in the scaled wind
+/// `k·W`, for `periods` periods — tracked in closed loop by the `OptimalCycle` controller with
+/// the optimum as its tabulated reference (a soaring cycle is unstable, so open-loop controls
+/// drift off it within a few periods), or, for the energy objective (not periodic in
+/// airspeed), its controls replayed open loop for one period. The airframe path is relative to
+/// `ron_path`'s folder, so the folder can be moved with its airframe.
+pub fn replay_scenario(
+    loaded: &LoadedScenario,
+    problem: &Problem,
+    solution: &Solution,
+    periods: u32,
+    ron_path: &Path,
+) -> Scenario {
+    let mut scenario = loaded.scenario.clone();
+    let history = &solution.history;
     let start = history.first().copied().unwrap_or(soar_trajopt::Sample {
         t_s: 0.0,
         position_ned_m: [0.0; 3],
@@ -221,111 +269,172 @@ pub fn replay_overrides(loaded: &LoadedScenario, solution: &Solution) -> Vec<Ove
         ground_speed_mps: 0.0,
         energy_air_j: 0.0,
     });
-    let airframe =
-        std::path::absolute(&loaded.airframe_path).unwrap_or_else(|_| loaded.airframe_path.clone());
-    let set = |path: &str, value: String| Override {
-        path: path.split('.').map(str::to_owned).collect(),
-        value,
-    };
-    let mut overrides = vec![
-        set("airframe", format!("{:?}", airframe.display().to_string())),
-        set("model", controller),
-        set("duration_s", ron_float(solution.period_s)),
-        set("initial.north_m", ron_float(start.position_ned_m[0])),
-        set("initial.east_m", ron_float(start.position_ned_m[1])),
-        set("initial.altitude_m", ron_float(-start.position_ned_m[2])),
-        set("initial.airspeed_mps", ron_float(start.airspeed_mps)),
-        set(
-            "initial.heading_deg",
-            ron_float(start.heading_rad.to_degrees()),
-        ),
-        set(
-            "initial.flight_path_deg",
-            ron_float(start.flight_path_rad.to_degrees()),
-        ),
-    ];
-    // The optimum touches its floor and its load-factor bound: the replay's stop conditions sit
-    // just beyond them (by the closure tolerance of the height, 1 % of the swing + 0.1 m, and by
-    // 5 % of the load factor, assumed), so that flying exactly the optimum is not a stop.
-    let stop = &loaded.scenario.stop;
-    let swing = solution.altitude_max_m - solution.altitude_min_m;
-    overrides.push(set(
-        "stop.ground_height_m",
-        ron_float(stop.ground_height_m - (0.01 * swing + 0.1)),
-    ));
-    if stop.max_load_factor.is_some() {
-        overrides.push(set(
-            "stop.max_load_factor",
-            ron_float(
-                stop.max_load_factor
-                    .unwrap_or(0.0)
-                    .max(1.05 * solution.load_factor_max),
-            ),
-        ));
-    }
-    if solution.wind_scale != 1.0
-        && let Some((field, value)) = wind_reference(&loaded.scenario.wind, solution.wind_scale)
-    {
-        overrides.push(set(&field, ron_float(value)));
-    }
-    overrides
-}
-
-/// `optimal.ron`'s text: the scenario file with the replay's overrides spliced in (its comments
-/// and layout kept), and a first line saying what it is.
-///
-/// # Errors
-/// [`ScenarioError`] when the file cannot be read or an override does not apply.
-pub fn replay_scenario_text(
-    loaded: &LoadedScenario,
-    solution: &Solution,
-) -> Result<String, ScenarioError> {
-    let text = std::fs::read_to_string(&loaded.path).map_err(|source| ScenarioError::Read {
-        path: loaded.path.clone(),
-        source,
-    })?;
-    let spliced =
-        apply_overrides(&text, &replay_overrides(loaded, solution)).map_err(|source| {
-            ScenarioError::Override {
-                path: loaded.path.clone(),
-                source,
-            }
-        })?;
-    Ok(format!(
-        "// Written by `soar optimize {}`: the optimal cycle ({}, k = {}), flown open loop by the\n\
-         // point mass from the optimal start for one period (`soar run` this file).\n{spliced}",
+    let folder = ron_path.parent().unwrap_or_else(|| Path::new("."));
+    scenario.airframe = relative_path(folder, &loaded.airframe_path);
+    scenario.description = format!(
+        "Written by `soar optimize {}`: the optimal cycle ({}, k = {}) flown by the point mass \
+         from the optimal start. {}",
         loaded.path.display(),
         solution.objective.name(),
-        ron_float(solution.wind_scale)
+        ron_float(solution.wind_scale),
+        loaded.scenario.description
+    );
+    if solution.wind_scale != 1.0
+        && let Some(wind) = scaled_wind(&loaded.scenario.wind, solution.wind_scale)
+    {
+        scenario.wind = wind;
+    }
+    let energy = matches!(solution.objective, Objective::Energy);
+    let controller = if energy {
+        PointMassControllerSpec::Table(TabulatedPointMassSpec {
+            time_s: history.iter().map(|s| s.t_s).collect(),
+            lift_coefficient: history.iter().map(|s| s.lift_coefficient).collect(),
+            bank_rad: history.iter().map(|s| s.bank_rad).collect(),
+            cycle_period_s: Some(solution.period_s),
+            period_s: replay_period_s(loaded),
+        })
+    } else {
+        let density = |h: f64| match &problem.air {
+            soar_trajopt::Air::ConstantDensity { density_kg_m3 } => *density_kg_m3,
+            soar_trajopt::Air::Atmosphere(m) => {
+                soar_atmosphere::Atmosphere::state(m, h).density_kg_m3
+            }
+        };
+        // The last sample is the first one period later: a reference holds one period.
+        let samples = &history[..history.len().saturating_sub(1).max(1)];
+        let column = |f: &dyn Fn(&soar_trajopt::Sample) -> f64| samples.iter().map(f).collect();
+        let reference = TabulatedReference {
+            period_s: solution.period_s,
+            time_s: column(&|s| s.t_s),
+            height_m: column(&|s| -s.position_ned_m[2]),
+            airspeed_mps: column(&|s| s.airspeed_mps),
+            flight_path_rad: column(&|s| s.flight_path_rad),
+            heading_rad: column(&|s| s.heading_rad),
+            lift_coefficient: column(&|s| s.lift_coefficient),
+            bank_rad: column(&|s| s.bank_rad),
+            load_factor: column(&|s| s.load_factor),
+            density_kg_m3: column(&|s| density(-s.position_ned_m[2])),
+        };
+        let objective = match solution.objective {
+            Objective::Progress { bearing_deg } => {
+                CycleObjective::Progress(bearing_deg.rem_euclid(360.0))
+            }
+            _ => CycleObjective::MinWind,
+        };
+        PointMassControllerSpec::OptimalCycle(Box::new(OptimalCycleSpec {
+            objective,
+            lowest_altitude_m: problem.limits.floor_height_m,
+            wingtip_clearance: problem.limits.wingtip_clearance,
+            lift_margin: Some(0.0),
+            // The reference was solved within the problem's bank limit: ten degrees more (the
+            // tracker's own margin, soar-guidance's BANK_MARGIN_DEG) to correct with.
+            bank_max_deg: (solution.bank_max_rad.to_degrees() + 10.0).clamp(20.0, 85.0),
+            powered_duration_s: 0.0,
+            powered_throttle: 0.0,
+            gains: TrackingGains::default(),
+            preview_s: None,
+            autopilot: None,
+            alpha_max_rad: None,
+            // The tracker's default rate, 50 Hz.
+            period_s: 0.02,
+            reference: Some(reference),
+        }))
+    };
+    scenario.model = ModelSpec::PointMass { controller };
+    scenario.duration_s = solution.period_s * f64::from(if energy { 1 } else { periods.max(1) });
+    scenario.initial.north_m = start.position_ned_m[0];
+    scenario.initial.east_m = start.position_ned_m[1];
+    scenario.initial.altitude_m = -start.position_ned_m[2];
+    scenario.initial.airspeed_mps = start.airspeed_mps;
+    scenario.initial.heading_deg = start.heading_rad.to_degrees().rem_euclid(360.0);
+    scenario.initial.flight_path_deg = start.flight_path_rad.to_degrees();
+    let stop = &mut scenario.stop;
+    let swing = solution.altitude_max_m - solution.altitude_min_m;
+    stop.ground_height_m = problem.limits.floor_height_m - (0.01 * swing + 0.1);
+    stop.wingtip_contact = stop.wingtip_contact && problem.limits.wingtip_clearance;
+    if let Some(limit) = stop.max_load_factor {
+        stop.max_load_factor = Some(limit.max(REPLAY_LOAD_MARGIN * solution.load_factor_max));
+    }
+    let weight = problem.aircraft.mass_kg * problem.gravity_mps2;
+    let rho = match &problem.air {
+        soar_trajopt::Air::ConstantDensity { density_kg_m3 } => *density_kg_m3,
+        soar_trajopt::Air::Atmosphere(m) => {
+            soar_atmosphere::Atmosphere::state(m, solution.altitude_max_m).density_kg_m3
+        }
+    };
+    let stall_1g = (2.0 * weight
+        / (rho * problem.aircraft.wing_area_m2 * problem.aircraft.polar.cl_max))
+        .sqrt();
+    if stall_1g.is_finite() && stall_1g > 0.0 {
+        stop.stall_speed_factor = stop
+            .stall_speed_factor
+            .min(REPLAY_STALL_MARGIN * solution.airspeed_min_mps / stall_1g);
+    }
+    scenario
+}
+
+/// optimal.ron's text: [`replay_scenario`] as RON, with a first line saying what it is.
+///
+/// # Errors
+/// [`ScenarioError::Invalid`] when the scenario cannot be written as RON.
+pub fn replay_scenario_text(
+    loaded: &LoadedScenario,
+    scenario: &Scenario,
+) -> Result<String, ScenarioError> {
+    // The scenario format's own extensions (soar_scenario::parse::options): `LinearGradient(…)`
+    // for a newtype variant, a bare value for `Some`.
+    let body = soar_scenario::parse::options()
+        .to_string_pretty(
+            scenario,
+            ron::ser::PrettyConfig::default()
+                .extensions(ron::extensions::Extensions::empty())
+                .struct_names(false),
+        )
+        .map_err(|e| ScenarioError::invalid(&loaded.path, "optimal.ron", e.to_string()))?;
+    Ok(format!(
+        "// Written by `soar optimize {}`: the optimal cycle flown by the point mass from the\n\
+         // optimal start (`soar run` this file).\n{body}\n",
+        loaded.path.display()
     ))
 }
 
-/// Flies `optimal.ron` (its text, as if at `path`) in soar's runner and measures how it closes.
+/// Flies `optimal.ron` (its text, as if at `path`) in soar's runner and measures how it closes
+/// after one period; returns the replay as loaded (for its outputs), its run and the closure.
 ///
 /// # Errors
 /// [`ScenarioError`] when the replay scenario does not load or build.
 pub fn replay(
     text: &str,
     path: &Path,
-) -> Result<(soar_scenario::RunResult, ReplayClosure), ScenarioError> {
+    period_s: f64,
+) -> Result<(LoadedScenario, soar_scenario::RunResult, ReplayClosure), ScenarioError> {
     let replayed = load_scenario_str(text, path, &[])?;
     let result = soar_scenario::run(&replayed, &RunOptions::default())?;
-    let (first, last) = (result.trajectory.first(), result.trajectory.last());
-    let closure = match (first, last) {
+    let first = result.trajectory.first();
+    let after_one = result.trajectory.iter().min_by(|a, b| {
+        (a.t_s - period_s)
+            .abs()
+            .total_cmp(&(b.t_s - period_s).abs())
+    });
+    let closure = match (first, after_one) {
         (Some(a), Some(b)) => ReplayClosure {
             end_reason: result.summary.end_reason.name(),
+            sustained: result.summary.sustained,
             height_m: (b.altitude_m - a.altitude_m).abs(),
             airspeed_mps: (b.airspeed_mps - a.airspeed_mps).abs(),
             energy_change_j: b.energy_air_j - a.energy_air_j,
+            periods: result.summary.sim_time_s / period_s,
         },
         _ => ReplayClosure {
             end_reason: result.summary.end_reason.name(),
+            sustained: false,
             height_m: f64::NAN,
             airspeed_mps: f64::NAN,
             energy_change_j: f64::NAN,
+            periods: 0.0,
         },
     };
-    Ok((result, closure))
+    Ok((replayed, result, closure))
 }
 
 /// One member of a family: the parameter's value and its optimum (or why none).
@@ -354,15 +463,23 @@ pub fn family(
         path: path.to_owned(),
         source,
     })?;
-    let mut members = Vec::new();
-    let mut previous: Option<Solution> = None;
-    for value in range.values() {
+    // The parameter's path is checked before any solve, as `soar sweep` checks it: a misspelt
+    // path is the user's input error, not one member's failure after minutes of solving.
+    let member_overrides = |value: f64| {
         let mut overrides = base.to_vec();
         overrides.push(Override {
             path: range.path.split('.').map(str::to_owned).collect(),
             value: ron_float(value),
         });
-        let outcome = load_scenario_str(&text, path, &overrides)
+        overrides
+    };
+    if let Some(first) = range.values().first() {
+        load_scenario_str(&text, path, &member_overrides(*first))?;
+    }
+    let mut members = Vec::new();
+    let mut previous: Option<Solution> = None;
+    for value in range.values() {
+        let outcome = load_scenario_str(&text, path, &member_overrides(value))
             .map_err(OptimizeError::from)
             .and_then(|loaded| {
                 let solution = optimize(&loaded, request, previous.as_ref())?;

@@ -5,7 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use soar_research::optimize::{
-    OptimalReport, OptimizeRequest, family, family_csv, optimize, replay, replay_scenario_text,
+    DEFAULT_REPLAY_PERIODS, OptimalReport, OptimizeRequest, family, family_csv, optimize, problem,
+    replay, replay_scenario, replay_scenario_text,
 };
 use soar_research::sweep::ParamRange;
 use soar_scenario::load_scenario;
@@ -79,19 +80,162 @@ fn sachs_minimum_reference_wind_and_cycle_shape() {
     );
 }
 
+/// optimal.ron for `loaded`'s optimum, written at `name` in the temporary folder, and its
+/// replay.
+fn replayed(
+    loaded: &soar_scenario::LoadedScenario,
+    request: &OptimizeRequest,
+    name: &str,
+) -> (
+    soar_trajopt::Solution,
+    String,
+    soar_scenario::RunResult,
+    soar_research::optimize::ReplayClosure,
+) {
+    let solution = optimize(loaded, request, None).unwrap();
+    let dir = std::env::temp_dir().join(format!("soar-replay-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("optimal.ron");
+    let problem = problem(loaded, request).unwrap();
+    let scenario = replay_scenario(loaded, &problem, &solution, DEFAULT_REPLAY_PERIODS, &path);
+    let text = replay_scenario_text(loaded, &scenario).unwrap();
+    let (_, result, closure) = replay(&text, &path, solution.period_s).unwrap();
+    (solution, text, result, closure)
+}
+
 #[test]
-fn the_optimum_replays_in_soars_runner_and_closes() {
+fn the_optimum_replays_in_soars_runner_and_is_sustained() {
     let loaded = load_scenario(&scenario("sachs-albatross-log-shear.ron"), &[]).unwrap();
-    let solution = optimize(&loaded, &OptimizeRequest::default(), None).unwrap();
-    let text = replay_scenario_text(&loaded, &solution).unwrap();
-    let path = std::env::temp_dir().join("soar-optimize-replay-test.ron");
-    let (result, closure) = replay(&text, &path).unwrap();
+    let (solution, text, result, closure) = replayed(&loaded, &OptimizeRequest::default(), "sachs");
     assert_eq!(closure.end_reason, "completed");
-    assert!((result.summary.sim_time_s - solution.period_s).abs() < 0.02);
-    // Open loop, one unstable period: within the optimizer's own closure tolerances
-    // (1 % of the swing + 0.1 m in height, 1 % of the mean airspeed).
+    // Six periods tracked in closed loop: long enough for the summary's sustained test (four
+    // complete cycles), and the optimum is flown to within the optimizer's closure tolerances
+    // (1 % of the swing + 0.1 m in height, 1 % of the mean airspeed) after one.
+    let periods = f64::from(DEFAULT_REPLAY_PERIODS);
+    assert!((result.summary.sim_time_s - periods * solution.period_s).abs() < 0.05);
+    assert!(closure.sustained, "{}", result.summary.sustained_reason);
     assert!(closure.height_m < 0.3, "{closure:?}");
     assert!(closure.airspeed_mps < 0.15, "{closure:?}");
+    // Portable: the airframe relative to optimal.ron, no absolute path of this machine.
+    assert!(text.contains("airframe: \"../"), "{text}");
+}
+
+/// The user's `--set` is the problem solved and the problem written: with the wind turned to
+/// blow from the east, optimal.ron holds that wind, its replay closes, and the crosswind of the
+/// optimum and of its replay have the same sign (issue 28).
+#[test]
+fn overrides_reach_optimal_ron_and_crosswind_has_one_sign() {
+    let set = |s: &str| s.parse::<Override>().unwrap();
+    let loaded = load_scenario(
+        &scenario("sachs-albatross-log-shear.ron"),
+        &[set("wind.from_deg=90.0")],
+    )
+    .unwrap();
+    let request = OptimizeRequest {
+        objective: Some(OptimizeObjective::Crosswind),
+        ..OptimizeRequest::default()
+    };
+    let (solution, text, result, closure) = replayed(&loaded, &request, "crosswind");
+    assert!(text.contains("from_deg: 90.0"), "{text}");
+    assert_eq!(closure.end_reason, "completed");
+    assert!(
+        solution.net_crosswind_mps > 1.0,
+        "{}",
+        solution.net_crosswind_mps
+    );
+    let replay_crosswind = result.summary.net_crosswind_mps.unwrap();
+    assert!(
+        replay_crosswind > 0.5 * solution.net_crosswind_mps,
+        "optimum {} m/s, replay {replay_crosswind} m/s",
+        solution.net_crosswind_mps
+    );
+}
+
+/// The file's own problem: an `OptimalCycle` tracker's floor (10 ft), wingtip clearance, bank
+/// and lift limits, not the stop conditions — the thesis' 10-ft cycle, 8.00 m/s at 250 ft
+/// (docs/thesis-comparison.md), where the floor at the ground gives 5.11 m/s.
+#[test]
+fn a_tracker_scenario_is_optimized_for_the_trackers_cycle() {
+    let loaded = load_scenario(&scenario("thesis-albatross-uav-optimal.ron"), &[]).unwrap();
+    let solution = optimize(&loaded, &OptimizeRequest::default(), None).unwrap();
+    let report = OptimalReport::new(&loaded, &solution);
+    let wind = report.wind_reference_value.unwrap();
+    assert!((wind - 8.00).abs() < 0.05, "{wind} m/s");
+    // The lower wingtip on the 10-ft floor: the centre of gravity at or above it.
+    assert!(
+        report.altitude_min_m > 3.048 - 1e-3,
+        "{}",
+        report.altitude_min_m
+    );
+}
+
+/// The problems that hung or failed in issue 28: a floor at the ground (Barnes' upwind
+/// scenario, cold, wingtip constraint on) and the thesis UAV with a 3-ft floor on its centre
+/// of gravity.
+#[test]
+fn floors_at_the_ground_converge() {
+    let set = |s: &str| s.parse::<Override>().unwrap();
+    let loaded = load_scenario(&scenario("barnes-albatross-snaking-upwind.ron"), &[]).unwrap();
+    assert!(loaded.scenario.stop.wingtip_contact);
+    assert_eq!(loaded.scenario.stop.ground_height_m, 0.0);
+    let solution = optimize(&loaded, &OptimizeRequest::default(), None).unwrap();
+    assert!(solution.converged, "{}", solution.message);
+    let loaded = load_scenario(
+        &scenario("thesis-albatross-uav-log-shear.ron"),
+        &[
+            set("stop.ground_height_m=0.9144"),
+            set("stop.wingtip_contact=false"),
+            set("stop.max_load_factor=5.0"),
+        ],
+    )
+    .unwrap();
+    let solution = optimize(&loaded, &OptimizeRequest::default(), None).unwrap();
+    assert!(solution.converged, "{}", solution.message);
+    assert!((solution.altitude_min_m - 0.9144).abs() < 1e-3);
+}
+
+/// A period below the airframe's own time scale is refused, naming the field; so are a
+/// non-finite bound and a mesh the refinement cannot use.
+#[test]
+fn ill_posed_problems_are_refused_naming_the_field() {
+    let set = |s: &str| s.parse::<Override>().unwrap();
+    for (override_, field) in [
+        ("optimize.period_min_s=1e-9", "period_min_s"),
+        ("optimize.load_factor_min=NaN", "optimize.load_factor_min"),
+    ] {
+        let loaded = load_scenario(
+            &scenario("sachs-albatross-log-shear.ron"),
+            &[set(override_)],
+        )
+        .unwrap();
+        let error = optimize(&loaded, &OptimizeRequest::default(), None).unwrap_err();
+        assert!(error.is_input_error(), "{error}");
+        assert!(error.to_string().contains(field), "{error}");
+    }
+    let loaded = load_scenario(&scenario("sachs-albatross-log-shear.ron"), &[]).unwrap();
+    let request = OptimizeRequest {
+        initial_intervals: Some(200),
+        ..OptimizeRequest::default()
+    };
+    let error = optimize(&loaded, &request, None).unwrap_err();
+    assert!(error.is_input_error(), "{error}");
+    assert!(error.to_string().contains("initial_intervals"), "{error}");
+}
+
+/// A misspelt `--param` path is the user's error before any solve: the family is refused as a
+/// whole (an `Err`), not solved member by member into per-member failures.
+#[test]
+fn a_family_with_a_misspelt_path_is_refused_before_solving() {
+    let range: ParamRange = "stop.ground_heigth_m=1.5..2.5:1.0".parse().unwrap();
+    let error = family(
+        &scenario("sachs-albatross-log-shear.ron"),
+        &[],
+        &range,
+        &OptimizeRequest::default(),
+        &mut |_| {},
+    )
+    .unwrap_err();
+    assert!(error.to_string().contains("ground_heigth_m"), "{error}");
 }
 
 #[test]

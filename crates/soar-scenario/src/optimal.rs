@@ -9,17 +9,21 @@
 //! `stop.max_load_factor`; the objective and turn of that section, overridden by the request.
 
 use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
 
 use soar_atmosphere::WindModel;
 use soar_dynamics::PointMassModel;
 use soar_trajopt::{
-    Air, Aircraft, Closure, Limits, Objective, Optimizer, Problem, Solution, SolveOptions,
-    TrajoptError, Turn,
+    Air, Aircraft, Closure, Limits, Objective, Optimizer, Problem, ProgressObserver, Solution,
+    SolveOptions, TrajoptError, Turn,
 };
 
-use soar_guidance::{CycleObjective, CycleRequest, ReferenceCycle, ReferenceSample, SixDofLift};
+use soar_guidance::{
+    CycleObjective, CycleRequest, OptimalCycleSpec, PointMassControllerSpec, ReferenceCycle,
+    ReferenceSample, SIX_DOF_LIFT_MARGIN, SixDofControllerSpec, SixDofLift,
+};
 
-use crate::schema::{OptimizeObjective, OptimizeSpec, OptimizeTurn};
+use crate::schema::{ModelSpec, OptimizeObjective, OptimizeSpec, OptimizeTurn};
 use crate::{LoadedScenario, ScenarioError};
 
 /// Default load-factor bounds, g: the bounds of the published formulations (Zhao 2004, Darby
@@ -27,7 +31,7 @@ use crate::{LoadedScenario, ScenarioError};
 pub const DEFAULT_LOAD_FACTOR_RANGE: (f64, f64) = (-2.0, 5.0);
 
 /// What the command line asks beyond the scenario's `optimize` section.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Clone, Default)]
 pub struct OptimizeRequest {
     /// The objective (overrides the section's).
     pub objective: Option<OptimizeObjective>,
@@ -35,6 +39,22 @@ pub struct OptimizeRequest {
     pub turn: Option<OptimizeTurn>,
     /// Intervals of the first collocation mesh (the refinement doubles them).
     pub initial_intervals: Option<usize>,
+    /// Wall-time limit of the whole solve (every stage of a continuation), s.
+    pub time_limit_s: Option<f64>,
+    /// Receives every solver iteration.
+    pub progress: Option<ProgressObserver>,
+}
+
+impl std::fmt::Debug for OptimizeRequest {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OptimizeRequest")
+            .field("objective", &self.objective)
+            .field("turn", &self.turn)
+            .field("initial_intervals", &self.initial_intervals)
+            .field("time_limit_s", &self.time_limit_s)
+            .field("progress", &self.progress.is_some())
+            .finish()
+    }
 }
 
 /// Why an optimisation gave no verified optimum.
@@ -116,7 +136,13 @@ impl OptimizeError {
 
 /// The effective `optimize` section: the scenario's, with the request's overrides.
 fn effective_spec(loaded: &LoadedScenario, request: &OptimizeRequest) -> OptimizeSpec {
-    let mut spec = loaded.scenario.optimize.unwrap_or_default();
+    let mut spec = loaded.scenario.optimize.unwrap_or_else(|| OptimizeSpec {
+        // Without an `optimize` section, a tracker's scenario is about the tracker's cycle.
+        objective: tracker_spec(loaded).map_or(OptimizeObjective::MinWind, |(s, _)| {
+            cycle_objective(s.objective)
+        }),
+        ..OptimizeSpec::default()
+    });
     if let Some(objective) = request.objective {
         spec.objective = objective;
     }
@@ -156,17 +182,44 @@ fn objective(
     Ok(match spec.objective {
         OptimizeObjective::MinWind => Objective::MinWind,
         OptimizeObjective::Energy => Objective::Energy,
-        OptimizeObjective::Progress(bearing_deg) => Objective::Progress { bearing_deg },
+        OptimizeObjective::Progress(bearing_deg) => Objective::Progress {
+            bearing_deg: bearing_deg.rem_euclid(360.0),
+        },
         OptimizeObjective::Upwind => Objective::Progress {
-            bearing_deg: from()?,
+            bearing_deg: from()?.rem_euclid(360.0),
         },
         OptimizeObjective::Downwind => Objective::Progress {
-            bearing_deg: from()? + 180.0,
+            bearing_deg: (from()? + 180.0).rem_euclid(360.0),
         },
+        // Crosswind is 90° right of downwind (clockwise from the direction the wind blows
+        // towards, seen from above): summary.json's and optimal.json's `net_crosswind_mps`.
         OptimizeObjective::Crosswind => Objective::Progress {
-            bearing_deg: from()? + 90.0,
+            bearing_deg: (from()? + 270.0).rem_euclid(360.0),
         },
     })
+}
+
+/// The default shortest period, s: the airframe's own time scale `V/g`, with `V` its 1-g
+/// minimum-drag airspeed at sea level (a phugoid's period is `π·√2·V/g`; a "cycle" shorter
+/// than `V/g` cannot trade height for speed and back, and without a floor the optimizer would
+/// accept a degenerate cycle of a few nanoseconds whose closure is trivially exact).
+fn shortest_period_s(model: &PointMassModel, scenario: &crate::Scenario) -> f64 {
+    let polar = model.polar();
+    let cl = if polar.k > 0.0 {
+        (polar.cd_min / polar.k + polar.cl_at_min_drag.powi(2)).sqrt()
+    } else {
+        polar.cl_max
+    }
+    .clamp(0.1 * polar.cl_max.max(0.1), polar.cl_max.max(0.1));
+    let g = scenario.gravity.acceleration_mps2(0.0);
+    let rho = soar_atmosphere::Atmosphere::state(&scenario.atmosphere, 0.0).density_kg_m3;
+    let v = (2.0 * model.mass_kg() * g / (rho * model.area_m2() * cl)).sqrt();
+    let t = v / g;
+    if t.is_finite() && t > 0.0 {
+        t
+    } else {
+        Limits::default().period_min_s
+    }
 }
 
 /// The optimizer's problem for a loaded scenario (module docs: the mapping).
@@ -185,6 +238,34 @@ pub fn problem(
         .map_err(|e| ScenarioError::invalid(path, "airframe", e.to_string()))?;
     let span_m = loaded.airframe.reference_geometry().span_m;
     let spec = effective_spec(loaded, request);
+    for (field, value) in [
+        ("optimize.load_factor_min", spec.load_factor_min),
+        ("optimize.load_factor_max", spec.load_factor_max),
+        ("optimize.period_min_s", spec.period_min_s),
+        ("optimize.period_max_s", spec.period_max_s),
+        ("optimize.bank_max_deg", spec.bank_max_deg),
+        ("optimize.flight_path_max_deg", spec.flight_path_max_deg),
+        ("optimize.airspeed_max_mps", spec.airspeed_max_mps),
+    ] {
+        if let Some(v) = value
+            && !v.is_finite()
+        {
+            return Err(ScenarioError::invalid(
+                path,
+                field,
+                format!("a finite number, found {v}"),
+            ));
+        }
+    }
+    if let OptimizeObjective::Progress(bearing) = spec.objective
+        && !bearing.is_finite()
+    {
+        return Err(ScenarioError::invalid(
+            path,
+            "optimize.objective",
+            format!("a finite bearing in degrees, found {bearing}"),
+        ));
+    }
     let stop = &scenario.stop;
     let structural = stop.max_load_factor.unwrap_or(f64::INFINITY);
     let load_factor_max = spec
@@ -206,12 +287,14 @@ pub fn problem(
         ));
     }
     let defaults = Limits::default();
-    let limits = Limits {
+    let mut limits = Limits {
         load_factor_min,
         load_factor_max,
         floor_height_m: stop.ground_height_m,
         wingtip_clearance: stop.wingtip_contact,
-        period_min_s: spec.period_min_s.unwrap_or(defaults.period_min_s),
+        period_min_s: spec
+            .period_min_s
+            .unwrap_or_else(|| shortest_period_s(&model, scenario)),
         period_max_s: spec.period_max_s.unwrap_or(defaults.period_max_s),
         bank_max_rad: spec
             .bank_max_deg
@@ -221,8 +304,12 @@ pub fn problem(
             .map_or(defaults.flight_path_max_rad, f64::to_radians),
         airspeed_max_mps: spec.airspeed_max_mps.unwrap_or(stop.max_airspeed_mps),
     };
+    let mut aircraft = Aircraft::from_point_mass(&model, span_m);
+    if let Some(cycle) = tracker_request(loaded) {
+        apply_cycle_request(&mut limits, &mut aircraft, &cycle);
+    }
     Ok(Problem {
-        aircraft: Aircraft::from_point_mass(&model, span_m),
+        aircraft,
         air: Air::Atmosphere(scenario.atmosphere.clone()),
         gravity_mps2: scenario.gravity.acceleration_mps2(0.0),
         wind: scenario.wind.clone(),
@@ -240,15 +327,64 @@ pub fn problem(
     })
 }
 
+/// The `OptimalCycle` tracker of the scenario, if its controller is one.
+fn tracker_spec(loaded: &LoadedScenario) -> Option<(&OptimalCycleSpec, bool)> {
+    match &loaded.scenario.model {
+        ModelSpec::PointMass {
+            controller: PointMassControllerSpec::OptimalCycle(spec),
+        } => Some((spec, false)),
+        ModelSpec::SixDof {
+            controller: SixDofControllerSpec::OptimalCycle(spec),
+        } => Some((spec, true)),
+        _ => None,
+    }
+}
+
+/// The optimizer request of the scenario's `OptimalCycle` tracker, exactly as its build makes
+/// it (soar-guidance's `OptimalCycleSpec::request`): the 6-DoF tracker with the lift curve's
+/// CL max less [`SIX_DOF_LIFT_MARGIN`], the point mass with the polar's.
+fn tracker_request(loaded: &LoadedScenario) -> Option<CycleRequest> {
+    let (spec, six_dof) = tracker_spec(loaded)?;
+    Some(if six_dof {
+        let cl_max = six_dof_lift(&loaded.airframe).map(|lift| lift.cl_max);
+        spec.request(cl_max, SIX_DOF_LIFT_MARGIN)
+    } else {
+        let cl_max = PointMassModel::from_airframe(&loaded.airframe)
+            .ok()
+            .map(|m| m.polar().cl_max);
+        spec.request(cl_max, 0.0)
+    })
+}
+
+/// The tracker's limits on the problem: its floor and wingtip clearance replace the
+/// scenario's stop conditions, its bank and lift limits cap the optimizer's.
+fn apply_cycle_request(limits: &mut Limits, aircraft: &mut Aircraft, cycle: &CycleRequest) {
+    limits.floor_height_m = cycle.lowest_altitude_m;
+    limits.wingtip_clearance = cycle.wingtip_clearance;
+    limits.bank_max_rad = limits.bank_max_rad.min(cycle.bank_max_rad);
+    if let Some(cl_max) = cycle.lift_coefficient_max {
+        aircraft.polar.cl_max = aircraft.polar.cl_max.min(cl_max);
+    }
+}
+
+/// The tracker's objective as the optimizer's.
+fn cycle_objective(objective: CycleObjective) -> OptimizeObjective {
+    match objective {
+        CycleObjective::MinWind => OptimizeObjective::MinWind,
+        CycleObjective::Upwind => OptimizeObjective::Upwind,
+        CycleObjective::Crosswind => OptimizeObjective::Crosswind,
+        CycleObjective::Downwind => OptimizeObjective::Downwind,
+        CycleObjective::Progress(bearing) => OptimizeObjective::Progress(bearing),
+    }
+}
+
 /// The solver settings of a request.
 pub fn solve_options(request: &OptimizeRequest) -> SolveOptions {
     let defaults = SolveOptions::default();
-    let initial_intervals = request
-        .initial_intervals
-        .unwrap_or(defaults.initial_intervals);
     SolveOptions {
-        initial_intervals,
-        max_intervals: defaults.max_intervals.max(initial_intervals),
+        initial_intervals: request
+            .initial_intervals
+            .unwrap_or(defaults.initial_intervals),
         ..defaults
     }
 }
@@ -272,29 +408,54 @@ pub fn optimize(
     )
 }
 
-/// Solves `problem` (the scenario's, possibly changed), cold with continuation or warm.
+/// An optimizer for `problem` with the request's options, progress observer and `deadline`.
+fn optimizer(
+    problem: Problem,
+    request: &OptimizeRequest,
+    deadline: Option<Instant>,
+) -> Result<Optimizer, TrajoptError> {
+    let mut optimizer = Optimizer::new(problem, solve_options(request))?;
+    if let Some(deadline) = deadline {
+        optimizer = optimizer.with_deadline(deadline);
+    }
+    if let Some(progress) = &request.progress {
+        optimizer = optimizer.with_observer(progress.clone());
+    }
+    Ok(optimizer)
+}
+
+/// Solves `problem` (the scenario's, possibly changed), cold with continuation or warm, within
+/// the request's time limit; the solution's `solve_time_s` is the whole time.
 fn solve(
     path: &Path,
     problem: Problem,
     request: &OptimizeRequest,
     warm: Option<&Solution>,
 ) -> Result<Solution, OptimizeError> {
+    let start = Instant::now();
     let path = path.to_owned();
-    let optimizer = Optimizer::new(problem, solve_options(request)).map_err(|source| {
-        OptimizeError::Problem {
+    let deadline = request
+        .time_limit_s
+        .map(|limit| start + Duration::from_secs_f64(limit));
+    let optimizer =
+        optimizer(problem, request, deadline).map_err(|source| OptimizeError::Problem {
             path: path.clone(),
             source,
-        }
-    })?;
+        })?;
     let solved = match warm {
         Some(previous) => optimizer.solve_from(previous),
         None => optimizer
             .solve()
-            .or_else(|error| continuation(&optimizer, request, error)),
+            .or_else(|error| continuation(&optimizer, request, deadline, error)),
     };
+    let elapsed = start.elapsed().as_secs_f64();
     match solved {
-        Ok(solution) => Ok(solution),
-        Err(TrajoptError::NotConverged { reason, last }) => {
+        Ok(mut solution) => {
+            solution.solve_time_s = elapsed;
+            Ok(solution)
+        }
+        Err(TrajoptError::NotConverged { reason, mut last }) => {
+            last.solve_time_s = elapsed;
             Err(OptimizeError::NotConverged { path, reason, last })
         }
         Err(source) => Err(OptimizeError::Problem { path, source }),
@@ -316,24 +477,12 @@ pub fn reference_cycle(
     loaded: &LoadedScenario,
     request: &CycleRequest,
 ) -> Result<ReferenceCycle, String> {
-    let objective = match request.objective {
-        CycleObjective::MinWind => OptimizeObjective::MinWind,
-        CycleObjective::Upwind => OptimizeObjective::Upwind,
-        CycleObjective::Crosswind => OptimizeObjective::Crosswind,
-        CycleObjective::Downwind => OptimizeObjective::Downwind,
-        CycleObjective::Progress(bearing) => OptimizeObjective::Progress(bearing),
-    };
     let optimize_request = OptimizeRequest {
-        objective: Some(objective),
+        objective: Some(cycle_objective(request.objective)),
         ..OptimizeRequest::default()
     };
     let mut problem = problem(loaded, &optimize_request).map_err(|e| e.to_string())?;
-    problem.limits.floor_height_m = request.lowest_altitude_m;
-    problem.limits.wingtip_clearance = request.wingtip_clearance;
-    problem.limits.bank_max_rad = problem.limits.bank_max_rad.min(request.bank_max_rad);
-    if let Some(cl_max) = request.lift_coefficient_max {
-        problem.aircraft.polar.cl_max = problem.aircraft.polar.cl_max.min(cl_max);
-    }
+    apply_cycle_request(&mut problem.limits, &mut problem.aircraft, request);
     let air = problem.air.clone();
     let solution =
         solve(loaded.path.as_path(), problem, &optimize_request, None).map_err(|e| match e {
@@ -398,6 +547,41 @@ pub fn wind_reference(wind: &WindModel, k: f64) -> Option<(String, f64)> {
     Some((field.to_owned(), k * value))
 }
 
+/// The wind `k·W`: the model with its reference quantity ([`wind_reference`]) scaled by `k`;
+/// `None` for a model without one.
+pub fn scaled_wind(wind: &WindModel, k: f64) -> Option<WindModel> {
+    use soar_atmosphere::{LinearGradient, LogarithmicShear, PowerLaw, Uniform};
+    Some(match wind {
+        WindModel::Uniform(m) => {
+            let mut spec = *m.spec();
+            spec.speed_mps *= k;
+            WindModel::Uniform(Uniform::new(spec).ok()?)
+        }
+        WindModel::LinearGradient(m) => {
+            let mut spec = *m.spec();
+            spec.gradient_per_s *= k;
+            WindModel::LinearGradient(LinearGradient::new(spec).ok()?)
+        }
+        WindModel::LogarithmicShear(m) => {
+            let mut spec = *m.spec();
+            if let Some(reference) = spec.reference.as_mut() {
+                reference.speed_mps *= k;
+            } else if let Some(w20) = spec.w20_mps.as_mut() {
+                *w20 *= k;
+            } else {
+                return None;
+            }
+            WindModel::LogarithmicShear(LogarithmicShear::new(spec).ok()?)
+        }
+        WindModel::PowerLaw(m) => {
+            let mut spec = *m.spec();
+            spec.reference_speed_mps *= k;
+            WindModel::PowerLaw(PowerLaw::new(spec).ok()?)
+        }
+        _ => return None,
+    })
+}
+
 /// `; the wind.reference.speed_mps of at least X` for the scenario's reference-wind field.
 fn wind_needed(wind: &WindModel, k: f64) -> String {
     wind_reference(wind, k).map_or_else(String::new, |(field, value)| {
@@ -443,38 +627,84 @@ pub fn six_dof_lift(airframe: &soar_aero::AirframeFile) -> Option<SixDofLift> {
 
 /// When a cold solve fails, the same problem by continuation from easier neighbours, each
 /// solved cold and its optimum the warm start of the next: the lower wingtip's clearance relaxed
-/// (a bank-dependent floor is the hardest constraint for the SQP when the optimum rides it), then
-/// the floor raised by a metre (assumed: enough to lift a cycle off a floor it grazes). The
-/// original error stands when no path converges.
+/// (a bank-dependent floor is the hardest constraint when the optimum rides it), then the floor
+/// raised by a metre (assumed: enough to lift a cycle off a floor it grazes). Every stage is
+/// listed in the solution's `stages`; all share the request's deadline. The original error
+/// stands, with every stage tried, when no path converges.
 fn continuation(
     optimizer: &Optimizer,
     request: &OptimizeRequest,
+    deadline: Option<Instant>,
     error: TrajoptError,
 ) -> Result<Solution, TrajoptError> {
-    if !matches!(error, TrajoptError::NotConverged { .. }) {
+    let TrajoptError::NotConverged { reason, mut last } = error else {
         return Err(error);
-    }
+    };
     let problem = optimizer.problem();
     let mut easier = Vec::new();
     if problem.limits.wingtip_clearance {
         let mut relaxed = problem.clone();
         relaxed.limits.wingtip_clearance = false;
-        easier.push(relaxed);
+        easier.push(("wingtip clearance relaxed", relaxed));
     }
     let mut raised = problem.clone();
     raised.limits.floor_height_m += 1.0;
     raised.limits.wingtip_clearance = false;
-    easier.push(raised);
-    for start in easier {
-        let Ok(step) = Optimizer::new(start, solve_options(request)) else {
+    easier.push(("floor raised by 1 m, wingtip clearance relaxed", raised));
+    let mut stages = last.stages.clone();
+    let timed_out = || deadline.is_some_and(|d| Instant::now() >= d);
+    for (name, start) in easier {
+        if timed_out() {
+            break;
+        }
+        let Ok(step) = self::optimizer(start, request, deadline) else {
             continue;
         };
-        let Ok(first) = step.solve() else {
-            continue;
+        let first = match step.solve() {
+            Ok(first) => first,
+            Err(TrajoptError::NotConverged { last: failed, .. }) => {
+                stages.extend(failed.stages.iter().cloned().map(|mut s| {
+                    s.name = format!("{name}: {}", s.name);
+                    s
+                }));
+                continue;
+            }
+            Err(_) => continue,
         };
-        if let Ok(solution) = optimizer.solve_from(&first) {
-            return Ok(solution);
+        stages.extend(first.stages.iter().cloned().map(|mut s| {
+            s.name = format!("{name}: {}", s.name);
+            s
+        }));
+        if timed_out() {
+            break;
+        }
+        match optimizer.solve_from(&first) {
+            Ok(mut solution) => {
+                stages.extend(solution.stages.drain(..).map(|mut s| {
+                    s.name = format!("the problem itself, from that optimum: {}", s.name);
+                    s
+                }));
+                solution.iterations = stages.iter().map(|s| s.iterations).sum();
+                solution.stages = stages;
+                return Ok(solution);
+            }
+            Err(TrajoptError::NotConverged { last: failed, .. }) => {
+                stages.extend(failed.stages.iter().cloned().map(|mut s| {
+                    s.name = format!("the problem itself, from that optimum: {}", s.name);
+                    s
+                }));
+            }
+            Err(_) => {}
         }
     }
-    Err(error)
+    last.iterations = stages.iter().map(|s| s.iterations).sum();
+    last.stages = stages;
+    let reason = if timed_out() {
+        format!("{reason}; the time limit ended the continuation")
+    } else if last.stages.len() > 1 {
+        format!("{reason}; no easier neighbour led to a solution either")
+    } else {
+        reason
+    };
+    Err(TrajoptError::NotConverged { reason, last })
 }

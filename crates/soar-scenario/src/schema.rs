@@ -102,7 +102,8 @@ pub enum OptimizeObjective {
     Upwind,
     /// The fastest mean ground speed downwind, energy-neutral.
     Downwind,
-    /// The fastest mean ground speed 90° right of upwind, energy-neutral.
+    /// The fastest mean ground speed 90° right of downwind (summary.json's positive
+    /// crosswind), energy-neutral.
     Crosswind,
     /// The fastest mean ground speed along a bearing (degrees clockwise from north).
     Progress(f64),

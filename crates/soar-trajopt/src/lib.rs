@@ -8,14 +8,15 @@ mod model;
 mod optimize;
 mod problem;
 mod solution;
-mod sqp;
+pub mod solver;
 mod transcription;
 mod verify;
 
 pub use error::TrajoptError;
+pub use optimize::{MAX_INTERVALS, ProgressObserver, SolveProgress};
 pub use optimize::{Optimizer, SolveOptions};
 pub use problem::{Air, Aircraft, Closure, Limits, Objective, Problem, Turn};
-pub use solution::{MeshStep, Sample, Solution, WindReference};
+pub use solution::{MeshStep, Sample, Solution, Stage, WindReference};
 pub use transcription::{Collocation, NU, NX};
 pub use verify::{ClosureError, ConstantDensity, ScaledWind};
 

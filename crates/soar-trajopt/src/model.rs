@@ -27,8 +27,8 @@ use crate::problem::{Air, Problem};
 
 /// A wind speed profile `w(h)` (m/s) along a fixed downwind direction, as the collocation sees
 /// it. Values and slopes equal those of the soar-atmosphere model they come from, except exactly
-/// at a kink (the ground of a linear gradient, the linear floor of a log or power law) where the
-/// derivative is undefined and the side above is taken.
+/// in the band about a log or power law's floor ([`blend_half_width_m`]) and below the ground
+/// (BELOW_GROUND), where the collocation's profile is smooth and the simulator's is not.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) enum Profile {
     /// No wind.
@@ -41,19 +41,62 @@ pub(crate) enum Profile {
         gradient_per_s: f64,
         top_m: f64,
     },
-    /// `w = s·ln(h/z0)` above `floor`, linear to 0 at the ground below.
+    /// `w = s·ln(h/z0)` above `floor`, linear to 0 at the ground below, blended over
+    /// `floor ± blend` ([`blend_half_width_m`]).
     Log {
         scale_mps: f64,
         z0_m: f64,
         floor_m: f64,
+        blend_m: f64,
     },
-    /// `w = Wref·(h/href)^p` above `floor`, linear to 0 below.
+    /// `w = Wref·(h/href)^p` above `floor`, linear to 0 below, blended over `floor ± blend`.
     Power {
         reference_mps: f64,
         reference_m: f64,
         exponent: f64,
         floor_m: f64,
+        blend_m: f64,
     },
+}
+
+/// BELOW_GROUND: the profiles' lowest segment is continued below the ground (h < 0), where
+/// soar-atmosphere holds the wind at its ground value. A flight never gets there — the
+/// simulator stops at ground contact and the collocation's floor is at or above the ground —
+/// but a cycle that rides a floor at the ground would otherwise sit exactly on a jump of w′,
+/// and the trial points of the solver may step below it.
+///
+/// Half-width of the band about a log or power law's floor (3 ft) where the collocation blends
+/// the linear segment below into the profile above, m.
+///
+/// Why: the simulator's profile (soar-atmosphere) is linear below its floor and logarithmic
+/// (or a power law) above, so its gradient w′ — and with it the dynamic-soaring term `Ẇ` of
+/// the equations of motion — *jumps* at the floor (3.4× for the MIL-F-8785C profile over the
+/// sea's roughness). A Newton method cannot converge on a cycle whose lowest arc crosses a
+/// discontinuity of its own equations: every scenario with its floor at the ground failed so.
+/// Over `floor ± ε` the collocation uses `(1 − S)·w_lin + S·w_profile` with the quintic
+/// smoothstep `S(t) = 6t⁵ − 15t⁴ + 10t³` (C² at both ends, so the Hessian is defined
+/// everywhere); it equals the simulator's profile outside the band, and inside it differs by
+/// less than `|Δw′|·ε/4` (0.1 m/s for a 9 m/s MIL-F-8785C wind at 20 ft). The forward
+/// verification flies the simulator's own profile, so a cycle that the blend would favour
+/// falsely fails its closure check. ε = 5 cm (assumed: 5 % of the floor), at most a quarter of
+/// the distance from the roughness length to the floor.
+pub(crate) fn blend_half_width_m(floor_m: f64, z0_m: f64) -> f64 {
+    (0.05f64).min(0.25 * (floor_m - z0_m)).max(0.0)
+}
+
+/// `(1 − S)·a + S·b` over `[floor − ε, floor + ε]`, with `(a, a′)` and `(b, b′)` the two pieces
+/// and their slopes: the blended value and slope.
+fn blend<D: Num>(h: D, floor_m: f64, eps: f64, a: (D, D), b: (D, D)) -> (D, D) {
+    let t = (h - (floor_m - eps)) * (0.5 / eps);
+    let t2 = t * t;
+    let t3 = t2 * t;
+    let s = t3 * (t * (t * 6.0 - 15.0) + 10.0);
+    let ds = t2 * (t * (t * 30.0 - 60.0) + 30.0) * (0.5 / eps);
+    let one = D::from(1.0);
+    (
+        a.0 * (one - s) + b.0 * s,
+        a.1 * (one - s) + b.1 * s + (b.0 - a.0) * ds,
+    )
 }
 
 impl Profile {
@@ -85,11 +128,13 @@ impl Profile {
             WindModel::LogarithmicShear(m) => {
                 let z0 = m.z0_m();
                 let ln20 = (soar_atmosphere::profiles::LOG_SHEAR_REFERENCE_HEIGHT_M / z0).ln();
+                let floor_m = LOG_SHEAR_FLOOR_M.max(z0);
                 (
                     Self::Log {
                         scale_mps: m.w20_mps() / ln20,
                         z0_m: z0,
-                        floor_m: LOG_SHEAR_FLOOR_M.max(z0),
+                        floor_m,
+                        blend_m: blend_half_width_m(floor_m, z0),
                     },
                     dir(m.spec().from_deg),
                 )
@@ -102,6 +147,7 @@ impl Profile {
                         reference_m: s.reference_height_m,
                         exponent: s.exponent,
                         floor_m: s.floor_height_m,
+                        blend_m: blend_half_width_m(s.floor_height_m, 0.0),
                     },
                     dir(s.from_deg),
                 )
@@ -130,24 +176,27 @@ impl Profile {
             } => {
                 if hr >= top_m {
                     (D::from(ground_mps + gradient_per_s * top_m), D::from(0.0))
-                } else if hr >= 0.0 {
-                    (h * gradient_per_s + ground_mps, D::from(gradient_per_s))
                 } else {
-                    (D::from(ground_mps), D::from(0.0))
+                    // Below the ground too (BELOW_GROUND).
+                    (h * gradient_per_s + ground_mps, D::from(gradient_per_s))
                 }
             }
             Self::Log {
                 scale_mps,
                 z0_m,
                 floor_m,
+                blend_m,
             } => {
-                if hr >= floor_m {
-                    ((h / z0_m).ln() * scale_mps, h.recip() * scale_mps)
-                } else if hr > 0.0 {
-                    let slope = scale_mps * (floor_m / z0_m).ln() / floor_m;
-                    (h * slope, D::from(slope))
+                let slope = scale_mps * (floor_m / z0_m).ln() / floor_m;
+                let linear = || (h * slope, D::from(slope));
+                let log = || ((h / z0_m).ln() * scale_mps, h.recip() * scale_mps);
+                if hr >= floor_m + blend_m {
+                    log()
+                } else if hr > floor_m - blend_m {
+                    blend(h, floor_m, blend_m, linear(), log())
                 } else {
-                    (D::from(0.0), D::from(0.0))
+                    // Below the ground too (BELOW_GROUND), so that w′ is continuous at h = 0.
+                    linear()
                 }
             }
             Self::Power {
@@ -155,15 +204,21 @@ impl Profile {
                 reference_m,
                 exponent,
                 floor_m,
+                blend_m,
             } => {
-                if hr >= floor_m {
+                let slope = reference_mps * (floor_m / reference_m).powf(exponent) / floor_m;
+                let linear = || (h * slope, D::from(slope));
+                let power = || {
                     let w = (h / reference_m).powf(exponent) * reference_mps;
                     (w, w / h * exponent)
-                } else if hr > 0.0 {
-                    let slope = reference_mps * (floor_m / reference_m).powf(exponent) / floor_m;
-                    (h * slope, D::from(slope))
+                };
+                if hr >= floor_m + blend_m {
+                    power()
+                } else if hr > floor_m - blend_m {
+                    blend(h, floor_m, blend_m, linear(), power())
                 } else {
-                    (D::from(0.0), D::from(0.0))
+                    // Below the ground too (BELOW_GROUND).
+                    linear()
                 }
             }
         }
@@ -173,7 +228,7 @@ impl Profile {
     pub(crate) fn max_gradient_above(&self, floor_m: f64) -> f64 {
         (0..200)
             .map(|i| {
-                let h = floor_m + 0.001 + f64::from(i) * (1.0 + 0.05 * f64::from(i));
+                let h = floor_m.max(0.0) + 0.001 + f64::from(i) * (1.0 + 0.05 * f64::from(i));
                 self.speed_and_gradient(h).1.abs()
             })
             .fold(0.0, f64::max)
@@ -301,12 +356,14 @@ mod tests {
                 scale_mps: 1.3,
                 z0_m: 0.03,
                 floor_m: 0.9144,
+                blend_m: 0.05,
             },
             Profile::Power {
                 reference_mps: 8.0,
                 reference_m: 10.0,
                 exponent: 0.14,
                 floor_m: 0.9144,
+                blend_m: 0.05,
             },
             Profile::Linear {
                 ground_mps: 1.0,
@@ -315,7 +372,7 @@ mod tests {
             },
         ];
         for p in profiles {
-            for h in [0.5f64, 2.0, 17.0, 120.0] {
+            for h in [0.5f64, 0.88, 0.9144, 0.95, 2.0, 17.0, 120.0] {
                 let (_, dw): (f64, f64) = p.speed_and_gradient(h);
                 let step = 1e-5;
                 let num = (p.speed_and_gradient(h + step).0 - p.speed_and_gradient(h - step).0)

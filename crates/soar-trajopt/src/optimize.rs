@@ -1,8 +1,9 @@
 //! The solve pipeline: validate → obvious infeasibility → initial guess (or warm start) →
-//! SQP on a coarse mesh → refine by doubling until the objective changes by less than the
-//! mesh tolerance → forward verification → [`Solution`].
+//! interior point on a coarse mesh → refine by doubling until the objective changes by less
+//! than the mesh tolerance → forward verification → [`Solution`].
 
-use std::time::Instant;
+use std::sync::Arc;
+use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
@@ -10,9 +11,9 @@ use crate::error::TrajoptError;
 use crate::guess::initial_guess;
 use crate::model::Equations;
 use crate::problem::{Objective, Problem, Turn};
-use crate::solution::{MeshStep, Solution, WindReference, summarise};
-use crate::sqp::{self, SqpOptions};
-use crate::transcription::{Collocation, Nlp, RowKind, Scales};
+use crate::solution::{MeshStep, Solution, Stage, WindReference, summarise};
+use crate::solver::{self, Outcome, SolverOptions, Status};
+use crate::transcription::{Collocation, Nlp, Scales};
 use crate::verify::{closure_error, tolerances};
 
 /// Mesh and solver settings.
@@ -26,10 +27,17 @@ pub struct SolveOptions {
     /// Relative change of the objective between two meshes that ends the refinement
     /// (default 1e-3 = 0.1 %).
     pub mesh_tolerance: f64,
-    /// SQP iteration limit per mesh (default 1000).
+    /// Interior-point iteration limit per mesh (default 1000).
     pub max_iterations: usize,
     /// RK4 steps per mesh interval in the forward verification (default 20).
     pub verification_steps_per_interval: usize,
+    /// Scaled KKT error of convergence on each mesh (default 1e-8; [`crate::solver`]).
+    pub tol: f64,
+    /// Scaled KKT error accepted after 15 iterations at it, or at a limit (default 1e-6).
+    pub acceptable_tol: f64,
+    /// Wall-time limit of one solve, s (default none); [`Optimizer::with_deadline`] sets an
+    /// instant instead.
+    pub time_limit_s: Option<f64>,
 }
 
 impl Default for SolveOptions {
@@ -40,31 +48,64 @@ impl Default for SolveOptions {
             mesh_tolerance: 1e-3,
             max_iterations: 1000,
             verification_steps_per_interval: 20,
+            tol: 1e-8,
+            acceptable_tol: 1e-6,
+            time_limit_s: None,
         }
     }
 }
 
+/// One interior-point iteration of a solve, as a progress display sees it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SolveProgress {
+    /// Intervals of the mesh being solved.
+    pub intervals: usize,
+    /// Iteration on this mesh, from 1.
+    pub iteration: usize,
+    /// The objective in physical units ([`Solution::objective_value`]'s).
+    pub objective_value: f64,
+    /// Largest scaled constraint violation.
+    pub violation: f64,
+    /// Scaled KKT error.
+    pub error: f64,
+    /// Seconds since the solve started.
+    pub elapsed_s: f64,
+}
+
+/// Receives every iteration of a solve (a terminal's progress line).
+pub type ProgressObserver = Arc<dyn Fn(&SolveProgress) + Send + Sync>;
+
 /// A validated problem, ready to solve (cold, or warm from a neighbour's solution).
-#[derive(Debug, Clone)]
+#[derive(Clone)]
 pub struct Optimizer {
     problem: Problem,
     options: SolveOptions,
     eq: Equations,
+    observer: Option<ProgressObserver>,
+    deadline: Option<Instant>,
 }
 
-/// SQP tolerances: a violation below 1e-8 in scaled variables (states scaled by the cycle's
-/// size, speed and period: ~1e-8 relative) and either a step below 1e-7 or a predicted
-/// objective change below 1e-7 relative — far below the 0.1 % mesh criterion, so the NLP
-/// error does not pollute the mesh comparison.
-const SQP: SqpOptions = SqpOptions {
-    max_iterations: 300,
-    step_tol: 1e-7,
-    violation_tol: 1e-8,
-    objective_tol: 1e-7,
-};
+impl std::fmt::Debug for Optimizer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Optimizer")
+            .field("problem", &self.problem)
+            .field("options", &self.options)
+            .field("observer", &self.observer.is_some())
+            .field("deadline", &self.deadline)
+            .finish_non_exhaustive()
+    }
+}
 
-/// A scaled violation above which a non-converged solve is reported as infeasible.
-const INFEASIBLE_VIOLATION: f64 = 1e-3;
+/// The first barrier weight and bound push of a warm-started mesh: the refined optimum of the
+/// mesh before (or a neighbour's) is close to the answer, so the barrier starts small and
+/// moves the iterate off its active bounds by little. Measured (iterations of Zhao's and
+/// Sachs' solves): 1e-3: 61 and 106; 1e-4: 53 and 78; 1e-5: 46 and 75; 1e-6: 47 and 74. A warm
+/// mesh that jams is solved again cold (`run`).
+const WARM_MU: f64 = 1e-6;
+const WARM_BOUND_PUSH: f64 = 1e-6;
+
+/// Most intervals a mesh may have (the refinement doubles up to this).
+pub const MAX_INTERVALS: usize = 512;
 
 impl Optimizer {
     /// Validates the problem and the options and checks for obvious infeasibility.
@@ -81,14 +122,23 @@ impl Optimizer {
                 options.initial_intervals,
             ));
         }
-        if options.max_intervals < options.initial_intervals {
+        if options.max_intervals > MAX_INTERVALS {
             return Err(TrajoptError::invalid(
                 "options.max_intervals",
-                format!(
-                    ">= options.initial_intervals = {}",
-                    options.initial_intervals
-                ),
+                format!("<= {MAX_INTERVALS}"),
                 options.max_intervals,
+            ));
+        }
+        if 2 * options.initial_intervals > options.max_intervals {
+            return Err(TrajoptError::invalid(
+                "options.initial_intervals",
+                format!(
+                    "<= {} (half of options.max_intervals = {}: the mesh refinement compares \
+                     at least two meshes, each twice as fine as the one before)",
+                    options.max_intervals / 2,
+                    options.max_intervals
+                ),
+                options.initial_intervals,
             ));
         }
         if !(options.mesh_tolerance.is_finite() && options.mesh_tolerance > 0.0) {
@@ -98,11 +148,37 @@ impl Optimizer {
                 options.mesh_tolerance,
             ));
         }
-        if options.max_iterations == 0 || options.verification_steps_per_interval == 0 {
+        if options.max_iterations == 0 || options.max_iterations > 100_000 {
             return Err(TrajoptError::invalid(
                 "options.max_iterations",
-                "> 0 (and verification_steps_per_interval > 0)",
+                "in 1..=100000",
                 options.max_iterations,
+            ));
+        }
+        if options.verification_steps_per_interval == 0
+            || options.verification_steps_per_interval > 10_000
+        {
+            return Err(TrajoptError::invalid(
+                "options.verification_steps_per_interval",
+                "in 1..=10000",
+                options.verification_steps_per_interval,
+            ));
+        }
+        for (field, value) in [
+            ("options.tol", options.tol),
+            ("options.acceptable_tol", options.acceptable_tol),
+        ] {
+            if !(value.is_finite() && value > 0.0 && value < 1.0) {
+                return Err(TrajoptError::invalid(field, "in (0, 1)", value));
+            }
+        }
+        if let Some(limit) = options.time_limit_s
+            && !(limit.is_finite() && limit > 0.0)
+        {
+            return Err(TrajoptError::invalid(
+                "options.time_limit_s",
+                "finite and > 0",
+                limit,
             ));
         }
         problem.check_feasible()?;
@@ -111,7 +187,29 @@ impl Optimizer {
             problem,
             options,
             eq,
+            observer: None,
+            deadline: None,
         })
+    }
+
+    /// Reports every iteration to `observer`.
+    #[must_use]
+    pub fn with_observer(mut self, observer: ProgressObserver) -> Self {
+        self.observer = Some(observer);
+        self
+    }
+
+    /// Stops at `deadline` (instead of [`SolveOptions::time_limit_s`] after the start), so
+    /// that several solves can share one time limit.
+    #[must_use]
+    pub fn with_deadline(mut self, deadline: Instant) -> Self {
+        self.deadline = Some(deadline);
+        self
+    }
+
+    /// The solver settings.
+    pub fn options(&self) -> &SolveOptions {
+        &self.options
     }
 
     /// The problem.
@@ -126,8 +224,40 @@ impl Optimizer {
     /// one), [`TrajoptError::NotConverged`] with the last iterate otherwise.
     pub fn solve(&self) -> Result<Solution, TrajoptError> {
         let start = Instant::now();
+        if matches!(self.problem.objective, Objective::Energy)
+            && let Some(solution) = self.energy_from_min_wind(start)
+        {
+            return Ok(solution);
+        }
         let guess = initial_guess(&self.problem, &self.eq, self.options.initial_intervals);
-        self.run(guess, start)
+        self.run(guess, start, false)
+    }
+
+    /// The energy objective from the minimum-wind cycle of the same limits: that cycle, flown in
+    /// the stronger wind `k = 1`, gains energy, so it starts the solver on the branch of soaring
+    /// cycles (from the built-in guess the albatross' energy solve ended at a stationary point
+    /// losing 50 J per cycle). `None` when either stage fails: the cold solve is then tried.
+    fn energy_from_min_wind(&self, start: Instant) -> Option<Solution> {
+        let mut min_wind = self.clone();
+        min_wind.problem.objective = Objective::MinWind;
+        let first = min_wind.solve().ok()?;
+        let mut solution = self.solve_from(&first).ok()?;
+        let mut stages: Vec<Stage> = first
+            .stages
+            .into_iter()
+            .map(|mut s| {
+                s.name = format!("the minimum-wind cycle of the same limits: {}", s.name);
+                s
+            })
+            .collect();
+        stages.extend(solution.stages.drain(..).map(|mut s| {
+            s.name = format!("the energy objective from it: {}", s.name);
+            s
+        }));
+        solution.iterations = stages.iter().map(|s| s.iterations).sum();
+        solution.stages = stages;
+        solution.solve_time_s = start.elapsed().as_secs_f64();
+        Some(solution)
     }
 
     /// Solves from a neighbouring problem's solution (a family sweep): its trajectory,
@@ -153,7 +283,40 @@ impl Optimizer {
         if !matches!(self.problem.objective, Objective::MinWind) {
             d.k = 1.0;
         }
-        self.run(d, start)
+        self.run(d, start, true)
+    }
+
+    /// Why a mesh's solve ended without a solution, in the user's words.
+    fn failure_reason(
+        &self,
+        nlp: &Nlp,
+        outcome: &Outcome,
+        deadline: Option<Instant>,
+        start: Instant,
+    ) -> String {
+        let n = nlp.n;
+        let worst = outcome
+            .worst_row
+            .and_then(|r| nlp.row_kind.get(r))
+            .map_or_else(String::new, |kind| format!(" at {}", kind.name()));
+        let what = match outcome.status {
+            solver::Status::TimeLimit => format!(
+                "time limit of {:.1} s reached",
+                deadline.map_or(0.0, |d| d.saturating_duration_since(start).as_secs_f64())
+            ),
+            solver::Status::IterationLimit => {
+                format!(
+                    "iteration limit ({} iterations)",
+                    self.options.max_iterations
+                )
+            }
+            other => other.describe().to_owned(),
+        };
+        format!(
+            "{what} on the {n}-interval mesh after {} iterations (scaled KKT error {:.2e}, \
+             largest violation {:.2e}{worst})",
+            outcome.iterations, outcome.error, outcome.violation
+        )
     }
 
     fn scales(&self, d: &Collocation) -> Scales {
@@ -192,8 +355,26 @@ impl Optimizer {
         }
     }
 
-    fn run(&self, start_guess: Collocation, start: Instant) -> Result<Solution, TrajoptError> {
+    /// The objective in physical units from the NLP's scaled value.
+    fn physical_objective(&self, scaled: f64, scales: &Scales) -> f64 {
+        match self.problem.objective {
+            Objective::MinWind => scaled * scales.objective,
+            Objective::Progress { .. } | Objective::Energy => -scaled * scales.objective,
+        }
+    }
+
+    fn run(
+        &self,
+        start_guess: Collocation,
+        start: Instant,
+        warm: bool,
+    ) -> Result<Solution, TrajoptError> {
         let scales = self.scales(&start_guess);
+        let deadline = self.deadline.or_else(|| {
+            self.options
+                .time_limit_s
+                .map(|limit| start + Duration::from_secs_f64(limit))
+        });
         let mut d = start_guess;
         let mut mult: Vec<f64> = Vec::new();
         let mut meshes: Vec<MeshStep> = Vec::new();
@@ -203,46 +384,49 @@ impl Optimizer {
             let n = d.intervals();
             let nlp = Nlp::new(&self.problem, self.eq.clone(), n, scales);
             let z0 = nlp.pack(&d);
-            let options = SqpOptions {
+            let warm_mesh = warm || !meshes.is_empty();
+            let settings = |warm_start: bool| SolverOptions {
+                tol: self.options.tol,
+                acceptable_tol: self.options.acceptable_tol,
                 max_iterations: self.options.max_iterations,
-                ..SQP
+                deadline,
+                mu_init: if warm_start { WARM_MU } else { 0.1 },
+                bound_push: if warm_start { WARM_BOUND_PUSH } else { 1e-2 },
+                ..SolverOptions::default()
             };
-            let res = sqp::solve(&nlp, &z0, &mult, &options);
-            iterations += res.iterations;
-            d = nlp.unpack(&res.z);
+            let mut report = |p: &solver::Progress| {
+                if let Some(observer) = &self.observer {
+                    observer(&SolveProgress {
+                        intervals: n,
+                        iteration: p.iteration,
+                        objective_value: self.physical_objective(p.objective, &scales),
+                        violation: p.violation,
+                        error: p.error,
+                        elapsed_s: start.elapsed().as_secs_f64(),
+                    });
+                }
+            };
+            let mut outcome = solver::solve(&nlp, &z0, &mult, &settings(warm_mesh), &mut report);
+            if warm_mesh && !outcome.status.is_solution() && outcome.status != Status::TimeLimit {
+                // A warm interior-point start sits close to the old active bounds and can jam
+                // there; the same mesh from the same trajectory with a fresh barrier (and
+                // least-squares multipliers) does not.
+                iterations += outcome.iterations;
+                outcome = solver::solve(&nlp, &z0, &[], &settings(false), &mut report);
+            }
+            iterations += outcome.iterations;
+            d = nlp.unpack(&outcome.z);
             let value = self.objective_value(&d);
+            let solved = outcome.status.is_solution();
             meshes.push(MeshStep {
                 intervals: n,
                 objective_value: value,
-                iterations: res.iterations,
-                converged: res.converged,
+                iterations: outcome.iterations,
+                converged: solved,
+                status: outcome.status,
             });
-            if !res.converged {
-                if res.violation > INFEASIBLE_VIOLATION {
-                    let kind = res
-                        .worst_row
-                        .and_then(|r| nlp.row_kind.get(r).copied())
-                        .unwrap_or(RowKind::Periodic(3));
-                    let hint = if matches!(self.problem.objective, Objective::MinWind) {
-                        String::new()
-                    } else {
-                        " (at k = 1 the wind may be too weak: the min-wind objective gives the \
-                         smallest k that admits the cycle)"
-                            .to_owned()
-                    };
-                    return Err(TrajoptError::infeasible(
-                        kind.name(),
-                        format!(
-                            "the SQP could not satisfy it on {n} intervals ({}; largest scaled \
-                             violation {:.3e} after {} iterations){hint}",
-                            res.message, res.violation, res.iterations
-                        ),
-                    ));
-                }
-                failure = Some(format!(
-                    "SQP on {n} intervals: {} after {} iterations (violation {:.2e})",
-                    res.message, res.iterations, res.violation
-                ));
+            if !solved {
+                failure = Some(self.failure_reason(&nlp, &outcome, deadline, start));
                 break;
             }
             if meshes.len() >= 2 {
@@ -259,7 +443,7 @@ impl Optimizer {
                 ));
                 break;
             }
-            mult = refine_multipliers(&nlp, &res.mult);
+            mult = nlp.refined_multipliers(&outcome.multipliers);
             d = d.refined(&self.eq);
         }
         let turns = match self.problem.turn {
@@ -308,6 +492,14 @@ impl Optimizer {
             nodes: 2 * d.intervals() + 1,
             iterations,
             solve_time_s: start.elapsed().as_secs_f64(),
+            stages: vec![Stage {
+                name: if warm { "warm start" } else { "cold start" }.to_owned(),
+                meshes: meshes.clone(),
+                iterations,
+                time_s: start.elapsed().as_secs_f64(),
+                converged: failure.is_none(),
+                message: failure.clone().unwrap_or_else(|| "converged".into()),
+            }],
             closure_error: closure,
             closure_tolerance: tol,
             meshes,
@@ -322,31 +514,4 @@ impl Optimizer {
             }),
         }
     }
-}
-
-/// Multipliers for the mesh twice as fine: defect multipliers approximate the costate and are
-/// copied; path-constraint multipliers are measures (∝ interval length) and are halved.
-fn refine_multipliers(nlp: &Nlp, mult: &[f64]) -> Vec<f64> {
-    let n = nlp.n;
-    const IO: usize = 10;
-    const NN: usize = 3;
-    let mut out = Vec::with_capacity(mult.len() * 2);
-    let interval = |j: usize| &mult[j * IO..(j + 1) * IO];
-    for j in 0..n {
-        for _ in 0..2 {
-            let m = interval(j);
-            out.extend_from_slice(&m[..6]);
-            out.extend(m[6..].iter().map(|v| 0.5 * v));
-        }
-    }
-    let node = |i: usize| &mult[n * IO + i * NN..n * IO + (i + 1) * NN];
-    for i in 0..=n {
-        out.extend(node(i).iter().map(|v| 0.5 * v));
-        if i < n {
-            // The old midpoint becomes a node: its path rows are interval rows 6, 7, 8.
-            out.extend(interval(i)[6..9].iter().map(|v| 0.5 * v));
-        }
-    }
-    out.extend_from_slice(&mult[n * IO + (n + 1) * NN..]);
-    out
 }

@@ -331,6 +331,20 @@ impl Problem {
                 ),
             ));
         }
+        // The airframe's own time scale V/g (V the 1-g minimum-drag speed): a "cycle" much
+        // shorter cannot exchange height and speed, and its closure would be trivially exact.
+        let time_scale_s = self.reference_airspeed_mps() / 1.4 / self.gravity_mps2;
+        if time_scale_s.is_finite() && l.period_min_s < 0.1 * time_scale_s {
+            return Err(TrajoptError::invalid(
+                "limits.period_min_s",
+                format!(
+                    ">= {:.3} s (a tenth of the airframe's time scale V/g = {:.3} s)",
+                    0.1 * time_scale_s,
+                    time_scale_s
+                ),
+                l.period_min_s,
+            ));
+        }
         Ok(())
     }
 

@@ -68,8 +68,28 @@ pub struct MeshStep {
     pub objective_value: f64,
     /// SQP iterations on this mesh.
     pub iterations: usize,
-    /// Whether the SQP converged on this mesh.
+    /// Whether the solver converged on this mesh.
     pub converged: bool,
+    /// How the solver ended on this mesh.
+    pub status: crate::solver::Status,
+}
+
+/// One solve of a continuation (the cold start, an easier neighbour, the warm finish): what it
+/// did and how it ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Stage {
+    /// What this stage solved.
+    pub name: String,
+    /// Its mesh sequence.
+    pub meshes: Vec<MeshStep>,
+    /// Its solver iterations.
+    pub iterations: usize,
+    /// Its wall time, s.
+    pub time_s: f64,
+    /// Whether it ended converged and verified.
+    pub converged: bool,
+    /// How it ended, in words.
+    pub message: String,
 }
 
 /// An optimal (or last) cycle.
@@ -109,16 +129,19 @@ pub struct Solution {
     pub net_velocity_ned_mps: [f64; 3],
     /// Its component towards where the wind comes from, m/s.
     pub net_upwind_mps: f64,
-    /// Its component 90° right of upwind, m/s.
+    /// Its component 90° right of downwind (clockwise from where the wind blows towards, seen
+    /// from above), m/s — summary.json's convention.
     pub net_crosswind_mps: f64,
     /// Air-relative energy gained over the cycle, J (0 for a periodic cycle up to tolerance).
     pub energy_gain_per_cycle_j: f64,
     /// Collocation points (nodes and midpoints), 2N + 1.
     pub nodes: usize,
-    /// SQP iterations over all meshes.
+    /// Solver iterations over all meshes and stages.
     pub iterations: usize,
-    /// Wall time of the solve, s.
+    /// Wall time of the whole solve, every stage of a continuation included, s.
     pub solve_time_s: f64,
+    /// The solves that led here (one, or a continuation's stages), in order.
+    pub stages: Vec<Stage>,
     /// Forward-integration closure error per closed state.
     pub closure_error: ClosureError,
     /// The tolerance each closure error must meet.
@@ -194,8 +217,9 @@ pub(crate) fn summarise(
         bank_max_rad: fold(&|s| s.bank_rad.abs(), true),
         net_velocity_ned_mps: net,
         net_upwind_mps: -(net[0] * dn + net[1] * de),
-        // 90° right of upwind (−d): (−d) rotated clockwise = (d_e, −d_n)... as NED (n, e).
-        net_crosswind_mps: net[0] * de - net[1] * dn,
+        // 90° right of downwind (d rotated clockwise seen from above: (−d_e, d_n) in NED),
+        // the convention of soar-scenario's summary.json.
+        net_crosswind_mps: -net[0] * de + net[1] * dn,
         energy_gain_per_cycle_j: eq.energy_j(xn[2], xn[3]) - eq.energy_j(x0[2], x0[3]),
         airspeed_mean_mps: history.iter().map(|s| s.airspeed_mps).sum::<f64>()
             / history.len() as f64,

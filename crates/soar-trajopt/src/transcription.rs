@@ -23,6 +23,7 @@ use crate::model::Num;
 
 use crate::model::Equations;
 use crate::problem::{Closure, Objective, Problem, Turn};
+use crate::solver::{self, Derivatives, Nlp as _};
 
 /// State length.
 pub const NX: usize = 6;
@@ -189,20 +190,6 @@ struct LinearRow {
     terms: Vec<(usize, f64)>,
 }
 
-/// Everything an SQP iteration needs at one point.
-#[derive(Debug, Clone)]
-pub(crate) struct Derivatives {
-    pub(crate) f: f64,
-    pub(crate) grad: Vec<f64>,
-    pub(crate) c: Vec<f64>,
-    /// Jacobian triplets (row, column, value).
-    pub(crate) jac: Vec<(usize, usize, f64)>,
-    /// Convexified Lagrangian Hessian, upper-triangular triplets.
-    pub(crate) hess: Vec<(usize, usize, f64)>,
-    /// The exact Lagrangian Hessian, upper-triangular triplets.
-    pub(crate) hess_exact: Vec<(usize, usize, f64)>,
-}
-
 /// The transcribed NLP.
 #[derive(Debug, Clone)]
 pub(crate) struct Nlp {
@@ -347,6 +334,37 @@ impl Nlp {
         }
     }
 
+    /// Multipliers for the mesh twice as fine ([`Collocation::refined`]): defect multipliers
+    /// approximate the costate and are copied; path-constraint multipliers are measures (∝
+    /// interval length) and are halved. The row order is this transcription's: per interval
+    /// its `IO` rows, per node its `NO_NODE` rows, then the linear rows.
+    pub(crate) fn refined_multipliers(&self, mult: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        if mult.len() != self.row_lo.len() {
+            return Vec::new();
+        }
+        let mut out = Vec::with_capacity(mult.len() * 2);
+        let interval = |j: usize| &mult[j * IO..(j + 1) * IO];
+        for j in 0..n {
+            for _ in 0..2 {
+                let m = interval(j);
+                out.extend_from_slice(&m[..NX]);
+                out.extend(m[NX..].iter().map(|v| 0.5 * v));
+            }
+        }
+        let node = |i: usize| &mult[n * IO + i * NO_NODE..n * IO + (i + 1) * NO_NODE];
+        for i in 0..=n {
+            out.extend(node(i).iter().map(|v| 0.5 * v));
+            if i < n {
+                // The old midpoint becomes a node: its path rows are the interval's rows after
+                // the defects (load factor and the two wingtips).
+                out.extend(interval(i)[NX..NX + NO_NODE].iter().map(|v| 0.5 * v));
+            }
+        }
+        out.extend_from_slice(&mult[n * IO + (n + 1) * NO_NODE..]);
+        out
+    }
+
     pub(crate) fn n_vars_for(n: usize) -> usize {
         NODE * (n + 1) + NU * n + 2
     }
@@ -357,14 +375,6 @@ impl Nlp {
 
     pub(crate) fn period_index(n: usize) -> usize {
         NODE * (n + 1) + NU * n
-    }
-
-    pub(crate) fn n_vars(&self) -> usize {
-        Self::n_vars_for(self.n)
-    }
-
-    pub(crate) fn n_rows(&self) -> usize {
-        self.row_lo.len()
     }
 
     fn interval_vars(&self, j: usize) -> [usize; IV] {
@@ -458,7 +468,7 @@ impl Nlp {
     }
 
     /// Objective and constraint values.
-    pub(crate) fn values(&self, z: &[f64]) -> (f64, Vec<f64>) {
+    fn values_at(&self, z: &[f64]) -> (f64, Vec<f64>) {
         let f = self.objective_fn(&Self::gather(z, &self.objective_vars()));
         let mut c = Vec::with_capacity(self.n_rows());
         for j in 0..self.n {
@@ -475,15 +485,13 @@ impl Nlp {
         (f, c)
     }
 
-    /// Values, gradient, Jacobian and the convexified Hessian of the Lagrangian
-    /// `f + Σ mult_i·c_i`.
-    pub(crate) fn derivatives(&self, z: &[f64], mult: &[f64]) -> Derivatives {
+    /// Values, gradient, Jacobian and the exact Hessian of the Lagrangian `f + Σ mult_i·c_i`.
+    fn derivatives_at(&self, z: &[f64], mult: &[f64]) -> Derivatives {
         let nv = self.n_vars();
         let mut grad = vec![0.0; nv];
         let mut c = Vec::with_capacity(self.n_rows());
         let mut jac = Vec::new();
         let mut hess = Vec::new();
-        let mut hess_exact = Vec::new();
 
         let ov = self.objective_vars();
         let zo = Self::gather(z, &ov);
@@ -491,12 +499,7 @@ impl Nlp {
         for i in 0..8 {
             grad[ov[i]] += g[i];
         }
-        push_hessian(
-            &ov,
-            &DMatrix::from_fn(8, 8, |r, q| h[(r, q)]),
-            &mut hess,
-            &mut hess_exact,
-        );
+        push_hessian(&ov, &DMatrix::from_fn(8, 8, |r, q| h[(r, q)]), &mut hess);
 
         let mut row = 0;
         for j in 0..self.n {
@@ -514,7 +517,6 @@ impl Nlp {
                     &vars,
                     &DMatrix::from_fn(IV, IV, |r, q| hm[(r, q)]),
                     &mut hess,
-                    &mut hess_exact,
                 );
             }
             row += IO;
@@ -534,7 +536,6 @@ impl Nlp {
                     &vars,
                     &DMatrix::from_fn(NODE, NODE, |r, q| hm[(r, q)]),
                     &mut hess,
-                    &mut hess_exact,
                 );
             }
             row += NO_NODE;
@@ -547,13 +548,38 @@ impl Nlp {
             row += 1;
         }
         Derivatives {
-            f,
-            grad,
-            c,
-            jac,
-            hess,
-            hess_exact,
+            objective: f,
+            gradient: grad,
+            rows: c,
+            jacobian: jac,
+            hessian: hess,
         }
+    }
+}
+
+impl solver::Nlp for Nlp {
+    fn n_vars(&self) -> usize {
+        Self::n_vars_for(self.n)
+    }
+
+    fn n_rows(&self) -> usize {
+        self.row_lo.len()
+    }
+
+    fn variable_bounds(&self) -> (&[f64], &[f64]) {
+        (&self.var_lo, &self.var_hi)
+    }
+
+    fn row_bounds(&self) -> (&[f64], &[f64]) {
+        (&self.row_lo, &self.row_hi)
+    }
+
+    fn values(&self, z: &[f64]) -> (f64, Vec<f64>) {
+        self.values_at(z)
+    }
+
+    fn derivatives(&self, z: &[f64], multipliers: &[f64]) -> Derivatives {
+        self.derivatives_at(z, multipliers)
     }
 }
 
@@ -576,37 +602,13 @@ fn push_jac<const R: usize, const C: usize>(
     }
 }
 
-/// Adds a block Hessian as upper-triangular triplets: exactly to `exact`, and its positive
-/// part (eigenvalues replaced by their absolute values, the "saddle-free" modification) to
-/// `convex`.
-fn push_hessian(
-    vars: &[usize],
-    h: &DMatrix<f64>,
-    convex: &mut Vec<(usize, usize, f64)>,
-    exact: &mut Vec<(usize, usize, f64)>,
-) {
-    if h.iter().all(|&x| x == 0.0) {
-        return;
-    }
-    let sym = (h + h.transpose()) * 0.5;
+/// Adds a block Hessian (symmetrised) as upper-triangular triplets.
+fn push_hessian(vars: &[usize], h: &DMatrix<f64>, out: &mut Vec<(usize, usize, f64)>) {
     for r in 0..vars.len() {
         for q in r..vars.len() {
-            let v = sym[(r, q)];
+            let v = 0.5 * (h[(r, q)] + h[(q, r)]);
             if v != 0.0 {
-                let (a, b) = (vars[r].min(vars[q]), vars[r].max(vars[q]));
-                exact.push((a, b, v));
-            }
-        }
-    }
-    let eig = sym.symmetric_eigen();
-    let modified = eig.eigenvalues.map(f64::abs);
-    let p = &eig.eigenvectors * DMatrix::from_diagonal(&modified) * eig.eigenvectors.transpose();
-    for r in 0..vars.len() {
-        for q in r..vars.len() {
-            let v = p[(r, q)];
-            if v != 0.0 {
-                let (a, b) = (vars[r].min(vars[q]), vars[r].max(vars[q]));
-                convex.push((a, b, v));
+                out.push((vars[r].min(vars[q]), vars[r].max(vars[q]), v));
             }
         }
     }

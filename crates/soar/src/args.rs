@@ -264,6 +264,11 @@ pub(crate) struct MinWindArgs {
     pub quiet: bool,
 }
 
+/// The default `--time-limit` of `soar optimize`, s: every shipped scenario's solve ends well
+/// inside it on this project's 2-core machine (docs/research-tools.md lists the times), and a
+/// whole `soar optimize` run with its replay stays under a minute.
+pub(crate) const DEFAULT_OPTIMIZE_TIME_LIMIT_S: f64 = 45.0;
+
 /// `soar optimize`.
 #[derive(Debug, Args)]
 pub(crate) struct OptimizeArgs {
@@ -277,9 +282,23 @@ pub(crate) struct OptimizeArgs {
     /// scenario's `optimize.turn`, else weave].
     #[arg(long, value_parser = parse_turn, allow_hyphen_values = true)]
     pub turn: Option<OptimizeTurn>,
-    /// Intervals of the first collocation mesh (the refinement doubles them) [default: 16].
+    /// Intervals of the first collocation mesh (the refinement doubles them, up to 256)
+    /// [default: 16; at most 128].
     #[arg(long, value_name = "N")]
     pub nodes: Option<usize>,
+    /// Wall-time limit of the solve, seconds (every stage of a continuation; a family: each
+    /// member). At the limit the last iterate is written and the exit code is 1.
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_OPTIMIZE_TIME_LIMIT_S)]
+    pub time_limit: f64,
+    /// Periods that `soar run optimal.ron` flies (the replay; at least 5 for it to be judged
+    /// sustained).
+    #[arg(long, value_name = "N", default_value_t = soar_research::optimize::DEFAULT_REPLAY_PERIODS,
+          value_parser = clap::value_parser!(u32).range(1..=1000))]
+    pub periods: u32,
+    /// Print every solver iteration (mesh, iteration, objective, violation, KKT error) on
+    /// standard error; without it a terminal shows one updating progress line.
+    #[arg(long, conflicts_with = "quiet")]
+    pub verbose: bool,
     /// A family: one optimum per value, PATH=START..END:STEP (as `soar sweep`), each warm-started
     /// from its neighbour; writes family.csv and family.png.
     #[arg(long = "param", value_name = "PATH=START..END:STEP")]

@@ -60,7 +60,11 @@ fn one_optimum_writes_json_csv_a_replayable_scenario_and_its_replay() {
     let csv = std::fs::read_to_string(dir.join("optimal.csv")).unwrap();
     assert!(csv.starts_with("t_s,north_m,east_m,altitude_m,airspeed_mps"));
     assert!(csv.lines().count() > 30);
-    // `soar run optimal.ron` flies the optimum for one period and ends where it started.
+    // `soar run optimal.ron` tracks the optimum for eight periods (the default `--periods`) and
+    // is sustained; the optimize run said so too.
+    assert_eq!(json["replay"]["end_reason"], "completed", "{json}");
+    assert_eq!(json["replay"]["sustained"], true, "{json}");
+    assert!(json["stages"].as_array().is_some_and(|s| !s.is_empty()));
     let replay_dir = dir.join("run");
     let run = soar(&[
         "run",
@@ -75,8 +79,56 @@ fn one_optimum_writes_json_csv_a_replayable_scenario_and_its_replay() {
             .unwrap();
     assert_eq!(summary["end_reason"]["kind"], "completed", "{summary}");
     let period = json["period_s"].as_f64().unwrap();
-    assert!((summary["sim_time_s"].as_f64().unwrap() - period).abs() < 0.02);
+    assert!((summary["sim_time_s"].as_f64().unwrap() - 8.0 * period).abs() < 0.05);
+    assert_eq!(summary["sustained"], true, "{summary}");
     assert!(dir.join("replay/trajectory.csv").is_file());
+}
+
+/// Options the mesh refinement or the clock cannot use are the user's error (exit 3) naming
+/// the option, before any solve; an --out that is a file likewise.
+#[test]
+fn unusable_options_are_refused_by_name() {
+    for (args, option) in [
+        (vec!["--nodes", "200"], "--nodes"),
+        (vec!["--nodes", "3"], "--nodes"),
+        (vec!["--time-limit", "0"], "--time-limit"),
+        (vec!["--time-limit", "NaN"], "--time-limit"),
+    ] {
+        let mut all = vec!["optimize", SACHS];
+        all.extend(args);
+        let output = soar(&all);
+        assert_eq!(output.status.code(), Some(3), "{}", text(&output));
+        assert!(text(&output).contains(option), "{}", text(&output));
+    }
+    let dir = common::scratch_dir("optimize", "out-file");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("a-file");
+    std::fs::write(&file, "x").unwrap();
+    let output = soar(&["optimize", SACHS, "--out", &file.display().to_string()]);
+    assert_eq!(output.status.code(), Some(3), "{}", text(&output));
+    assert!(text(&output).contains("--out"), "{}", text(&output));
+}
+
+/// A solve cut by the time limit is a runtime failure (exit 1), not a configuration error, and
+/// its last iterate is written.
+#[test]
+fn a_time_limit_ends_with_exit_one_and_the_last_iterate() {
+    let dir = common::scratch_dir("optimize", "time-limit");
+    let out = dir.display().to_string();
+    let output = soar(&[
+        "optimize",
+        SACHS,
+        "--out",
+        &out,
+        "--quiet",
+        "--time-limit",
+        "1e-6",
+    ]);
+    assert_eq!(output.status.code(), Some(1), "{}", text(&output));
+    assert!(text(&output).contains("time limit"), "{}", text(&output));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("optimal.json")).unwrap()).unwrap();
+    assert_eq!(json["converged"], false);
 }
 
 #[test]

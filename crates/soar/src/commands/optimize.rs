@@ -12,7 +12,7 @@ use std::process::ExitCode;
 use plotters::prelude::*;
 use soar_research::optimize::{
     FamilyMember, OptimalReport, OptimizeError, OptimizeRequest, family, family_csv, optimal_csv,
-    optimize, replay, replay_scenario_text,
+    optimize, problem, replay, replay_scenario, replay_scenario_text,
 };
 use soar_research::sweep::ParamRange;
 use soar_scenario::LoadedScenario;
@@ -23,15 +23,43 @@ use super::{default_out, exit_for, input_error, output_error};
 use crate::args::OptimizeArgs;
 
 pub(crate) fn command(args: &OptimizeArgs) -> ExitCode {
-    let request = OptimizeRequest {
-        objective: args.objective,
-        turn: args.turn,
-        initial_intervals: args.nodes,
-    };
+    if !(args.time_limit.is_finite() && args.time_limit > 0.0) {
+        eprintln!(
+            "soar: optimize: --time-limit must be a finite number of seconds > 0, found {}",
+            args.time_limit
+        );
+        return ExitCode::from(super::EXIT_CONFIG);
+    }
+    let most = soar_trajopt::SolveOptions::default().max_intervals;
+    if let Some(nodes) = args.nodes
+        && !(4..=most / 2).contains(&nodes)
+    {
+        eprintln!(
+            "soar: optimize: --nodes must be in 4..={} (the first mesh's intervals; the \
+             refinement compares at least two meshes, doubling up to {most}), found {nodes}",
+            most / 2
+        );
+        return ExitCode::from(super::EXIT_CONFIG);
+    }
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| default_out("optimize-", &args.scenario.file));
+    if out.exists() && !out.is_dir() {
+        eprintln!(
+            "soar: optimize: --out {} is a file; expected a folder (created if missing)",
+            out.display()
+        );
+        return ExitCode::from(super::EXIT_CONFIG);
+    }
+    let progress = Progress::new(args.quiet, args.verbose);
+    let request = OptimizeRequest {
+        objective: args.objective,
+        turn: args.turn,
+        initial_intervals: args.nodes,
+        time_limit_s: Some(args.time_limit),
+        progress: progress.observer(),
+    };
     if let Some(param) = &args.param {
         return family_command(args, param, &request, &out);
     }
@@ -39,12 +67,14 @@ pub(crate) fn command(args: &OptimizeArgs) -> ExitCode {
         Ok(loaded) => loaded,
         Err(error) => return input_error(&error),
     };
-    let (solution, failure) = match optimize(&loaded, &request, None) {
+    let solved = optimize(&loaded, &request, None);
+    progress.finish();
+    let (solution, failure) = match solved {
         Ok(solution) => (solution, None),
         Err(OptimizeError::NotConverged { reason, last, .. }) => (*last, Some(reason)),
         Err(error) => return optimize_error(&error),
     };
-    let report = match write_optimum(&loaded, &solution, &out) {
+    let report = match write_optimum(&loaded, &request, &solution, args.periods, &out) {
         Ok(report) => report,
         Err(message) => return output_error(&message),
     };
@@ -55,7 +85,13 @@ pub(crate) fn command(args: &OptimizeArgs) -> ExitCode {
         println!("{}", result_line(&report));
     }
     match failure {
-        None if report.converged => ExitCode::SUCCESS,
+        None if report.converged => match replay_failure(&report) {
+            None => ExitCode::SUCCESS,
+            Some(why) => {
+                eprintln!("soar: optimize: the optimum is not confirmed by its replay: {why}");
+                ExitCode::from(super::EXIT_RUNTIME)
+            }
+        },
         None => {
             eprintln!(
                 "soar: optimize: the optimum did not pass its verification; see optimal.json"
@@ -68,6 +104,69 @@ pub(crate) fn command(args: &OptimizeArgs) -> ExitCode {
                 out.display()
             );
             ExitCode::from(super::EXIT_RUNTIME)
+        }
+    }
+}
+
+/// The solver's progress on standard error: every iteration with `--verbose`, one line
+/// rewritten in place (at most ten times a second) on a terminal, nothing under `--quiet` or
+/// when standard error is not a terminal.
+struct Progress {
+    mode: ProgressMode,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum ProgressMode {
+    Silent,
+    Line,
+    Every,
+}
+
+impl Progress {
+    fn new(quiet: bool, verbose: bool) -> Self {
+        use std::io::IsTerminal;
+        let mode = if quiet {
+            ProgressMode::Silent
+        } else if verbose {
+            ProgressMode::Every
+        } else if std::io::stderr().is_terminal() {
+            ProgressMode::Line
+        } else {
+            ProgressMode::Silent
+        };
+        Self { mode }
+    }
+
+    fn observer(&self) -> Option<soar_trajopt::ProgressObserver> {
+        let line = |p: &soar_trajopt::SolveProgress| {
+            format!(
+                "mesh {:>3} intervals, iteration {:>4}: objective {:>12.6}, violation {:.2e}, \
+                 KKT error {:.2e}, {:.1} s",
+                p.intervals, p.iteration, p.objective_value, p.violation, p.error, p.elapsed_s
+            )
+        };
+        match self.mode {
+            ProgressMode::Silent => None,
+            ProgressMode::Every => Some(std::sync::Arc::new(move |p| eprintln!("{}", line(p)))),
+            ProgressMode::Line => {
+                let last = std::sync::Mutex::new(None::<std::time::Instant>);
+                Some(std::sync::Arc::new(move |p| {
+                    let mut last = last
+                        .lock()
+                        .unwrap_or_else(std::sync::PoisonError::into_inner);
+                    if last.is_none_or(|t| t.elapsed().as_secs_f64() >= 0.1) {
+                        *last = Some(std::time::Instant::now());
+                        eprint!("\r\x1b[K{}", line(p));
+                    }
+                }))
+            }
+        }
+    }
+
+    /// Clears the progress line.
+    fn finish(&self) {
+        if self.mode == ProgressMode::Line {
+            eprint!("\r\x1b[K");
         }
     }
 }
@@ -87,23 +186,26 @@ fn optimize_error(error: &OptimizeError) -> ExitCode {
 }
 
 /// Writes optimal.json, optimal.csv, optimal.ron and replay/ for `solution`; returns the report
-/// with the replay's closure.
+/// with the replay's outcome.
 fn write_optimum(
     loaded: &LoadedScenario,
+    request: &OptimizeRequest,
     solution: &Solution,
+    periods: u32,
     out: &Path,
 ) -> Result<OptimalReport, String> {
     let mut report = OptimalReport::new(loaded, solution);
-    let ron_path = out.join("optimal.ron");
-    let text = replay_scenario_text(loaded, solution).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let ron_path = out.join("optimal.ron");
+    let problem = problem(loaded, request).map_err(|e| e.to_string())?;
+    let scenario = replay_scenario(loaded, &problem, solution, periods, &ron_path);
+    let text = replay_scenario_text(loaded, &scenario).map_err(|e| e.to_string())?;
     write_atomic(&ron_path, text.as_bytes()).map_err(|e| e.to_string())?;
-    match replay(&text, &ron_path) {
-        Ok((result, closure)) => {
+    match replay(&text, &ron_path, solution.period_s) {
+        Ok((replayed, result, closure)) => {
             report.replay = Some(closure);
             soar_interchange::write_run_outputs(
-                &soar_scenario::load_scenario_str(&text, &ron_path, &[])
-                    .map_err(|e| e.to_string())?,
+                &replayed,
                 &result,
                 &out.join("replay"),
                 &soar_interchange::ExtraOutputs::default(),
@@ -117,6 +219,25 @@ fn write_optimum(
     write_atomic(&out.join("optimal.csv"), optimal_csv(solution).as_bytes())
         .map_err(|e| e.to_string())?;
     Ok(report)
+}
+
+/// Why a converged optimum's replay does not confirm it, if it does not: `soar run
+/// optimal.ron` must complete and, for a periodic cycle flown long enough, be sustained.
+fn replay_failure(report: &OptimalReport) -> Option<String> {
+    let Some(replay) = &report.replay else {
+        return Some("optimal.ron did not run".to_owned());
+    };
+    if replay.end_reason != "completed" {
+        return Some(format!(
+            "soar run optimal.ron ended with {} after {:.1} periods",
+            replay.end_reason, replay.periods
+        ));
+    }
+    let periodic = report.objective != "energy";
+    if periodic && replay.periods >= 5.0 && !replay.sustained {
+        return Some("soar run optimal.ron completed but did not sustain soaring".to_owned());
+    }
+    None
 }
 
 fn result_line(r: &OptimalReport) -> String {
@@ -155,13 +276,31 @@ fn human_report(r: &OptimalReport) -> String {
         r.net_upwind_mps, r.net_crosswind_mps, r.energy_gain_per_cycle_j
     ));
     text.push_str(&format!(
-        "solve:     {} nodes, {} iterations, {:.3} s; {}\n",
+        "solve:     {} nodes, {} iterations, {:.3} s in all; {}\n",
         r.nodes, r.iterations, r.solve_time_s, r.message
     ));
+    if r.stages.len() > 1 {
+        for stage in &r.stages {
+            text.push_str(&format!(
+                "  stage:   {}: {} iterations, {:.2} s, {}\n",
+                stage.name, stage.iterations, stage.time_s, stage.message
+            ));
+        }
+    }
     if let Some(replay) = &r.replay {
         text.push_str(&format!(
-            "replay:    soar run optimal.ron: {}, closes to {:.3} m and {:.3} m/s ({:+.1} J)\n",
-            replay.end_reason, replay.height_m, replay.airspeed_mps, replay.energy_change_j
+            "replay:    soar run optimal.ron: {} after {:.1} periods{}; after one period {:.3} m \
+             and {:.3} m/s from its start ({:+.1} J)\n",
+            replay.end_reason,
+            replay.periods,
+            if replay.sustained {
+                ", sustained"
+            } else {
+                ", not sustained"
+            },
+            replay.height_m,
+            replay.airspeed_mps,
+            replay.energy_change_j
         ));
     }
     text
@@ -178,14 +317,11 @@ fn family_command(
         Err(error) => return input_error(&error),
     };
     let quiet = args.quiet;
-    let mut progress = |m: &FamilyMember| {
-        if quiet {
-            return;
-        }
-        match &m.outcome {
-            Ok(r) => println!("  {} = {:<10} {}", range.path, m.value, result_line(r)),
-            Err(e) => println!("  {} = {:<10} no optimum: {e}", range.path, m.value),
-        }
+    let mut progress = |m: &FamilyMember| match &m.outcome {
+        Ok(r) if !quiet => println!("  {} = {:<10} {}", range.path, m.value, result_line(r)),
+        Ok(_) => {}
+        // A member's failure is shown under --quiet too: it is what the user must act on.
+        Err(e) => eprintln!("  {} = {:<10} no optimum: {e}", range.path, m.value),
     };
     let members = match family(
         &args.scenario.file,
