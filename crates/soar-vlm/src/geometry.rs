@@ -253,7 +253,8 @@ fn length(field: String, v: f64) -> Result<(), VlmError> {
 /// (`cargo run --release -p soar-vlm --example lu_timing`, a mirrored wing, load average 3, the
 /// whole of `Lattice::new`): 512 panels 0.06 s, 1024 0.32 s, 2048 3.1 s, 3008 9.5 s, 4000 24 s
 /// (so 8000, the former limit, about 200 s and 3.5 GB). 3000 keeps one factorisation near
-/// 10 s, well under a minute even with `--spans` building a lattice twice per span.
+/// 10 s (the whole `soar import geometry` of a 2992-panel geometry took 12.3 s at load 2.6),
+/// well under a minute; `--spans` factorises one lattice per span.
 pub const MAX_PANELS: usize = 3000;
 
 /// From this many panels on, [`Configuration::panel_warning`] warns that the factorisation

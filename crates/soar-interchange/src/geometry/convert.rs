@@ -332,6 +332,15 @@ pub fn panel_warning(g: &GeometryFile, spans_m: &[f64]) -> Option<String> {
 /// # Errors
 /// [`GeometryError`] naming the file and field.
 pub fn convert_geometry(g: &GeometryFile, origin: &str) -> Result<GeometryAirframe, GeometryError> {
+    convert_with_lattice(g, origin).map(|(out, _)| out)
+}
+
+/// [`convert_geometry`], and the lattice it factorised (`--spans` solves it at more conditions
+/// instead of factorising it a second time).
+pub(super) fn convert_with_lattice(
+    g: &GeometryFile,
+    origin: &str,
+) -> Result<(GeometryAirframe, Lattice), GeometryError> {
     check_scalars(g, origin)?;
     let (oriented, mut notes) = oriented(g, origin)?;
     let g = &oriented;
@@ -372,12 +381,15 @@ pub fn convert_geometry(g: &GeometryFile, origin: &str) -> Result<GeometryAirfra
             file: origin.to_owned(),
             source,
         })?;
-    Ok(GeometryAirframe {
-        airframe,
-        text,
-        solution,
-        notes,
-    })
+    Ok((
+        GeometryAirframe {
+            airframe,
+            text,
+            solution,
+            notes,
+        },
+        lattice,
+    ))
 }
 
 /// soar's five rows (CL, CY, Cl, Cm, Cn) from the solution, controls mapped and signed.

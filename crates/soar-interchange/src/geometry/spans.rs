@@ -6,10 +6,10 @@
 use std::fmt::Write as _;
 
 use soar_aero::{AeroInput, AeroModel, AirframeFile, DragPolar};
-use soar_vlm::{BodyCoefficients, FlightCondition, Lattice, Solution, Surface};
+use soar_vlm::{BodyCoefficients, FlightCondition, Solution, Surface};
 
 use super::convert::{
-    SYMMETRY_ZERO, check_scalars, convert_geometry, field_error, oriented, soar_control,
+    SYMMETRY_ZERO, check_scalars, convert_with_lattice, field_error, oriented, soar_control,
 };
 use super::write::{body, write_mass_propulsion};
 use super::{GeometryError, GeometryFile};
@@ -288,15 +288,8 @@ fn sample_span(g: &GeometryFile, span_m: f64, origin: &str) -> Result<SpanData, 
             ),
         ));
     }
-    let linear = convert_geometry(&gb, origin)?;
-    let lattice = Lattice::new(&soar_vlm::Configuration {
-        surfaces: gb.surfaces.clone(),
-        reference: gb.reference,
-    })
-    .map_err(|source| GeometryError::Lattice {
-        file: origin.to_owned(),
-        source,
-    })?;
+    // One factorisation per span: the single-span import's lattice is solved for the tables.
+    let (linear, lattice) = convert_with_lattice(&gb, origin)?;
     let solve = |alpha_deg: f64, beta_deg: f64| {
         lattice.solve(&FlightCondition {
             alpha_rad: alpha_deg.to_radians(),
