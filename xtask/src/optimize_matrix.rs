@@ -374,7 +374,7 @@ fn table(records: &[serde_json::Value]) -> String {
         .unwrap_or(8)
         .max(8);
     let mut out = format!(
-        "\n{:<width$}  {:<15}  {:<5}  {:>4}  {:>6}  {:>5}  {:>10}  {:>7}  {:>7}  {:<10}  result\n",
+        "\n{:<width$}  {:<15}  {:<5}  {:>4}  {:>6}  {:>5}  {:>10}  {:>7}  {:>7}  {:<16}  result\n",
         "scenario",
         "objective",
         "turn",
@@ -407,7 +407,7 @@ fn table(records: &[serde_json::Value]) -> String {
         };
         let _ = writeln!(
             out,
-            "{:<width$}  {:<15}  {:<5}  {:>4}  {:>6.1}  {:>5}  {:>10}  {:>7}  {:>7}  {:<10}  {}",
+            "{:<width$}  {:<15}  {:<5}  {:>4}  {:>6.2}  {:>5}  {:>10}  {:>7}  {:>7}  {:<16}  {}",
             r["scenario"].as_str().unwrap_or("?"),
             r["objective"].as_str().unwrap_or("?"),
             r["turn"].as_str().unwrap_or("?"),

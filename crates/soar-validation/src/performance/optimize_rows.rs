@@ -142,7 +142,7 @@ pub(super) fn matrix_rows(root: &Path) -> Vec<Row> {
                 format!("soar optimize {scenario} --objective {objective} --turn {turn}"),
                 "s",
                 wall_s,
-                Digits::Fixed(1),
+                Digits::Fixed(2),
                 format!("{}: {result}", ending(c)),
             )
             .machine_dependent(),
