@@ -14,6 +14,7 @@ pub mod point_mass;
 pub mod schedule;
 pub mod spec;
 pub mod tabulated;
+pub mod tabulated_reference;
 pub mod tracking;
 pub mod waypoint;
 
@@ -45,11 +46,12 @@ pub use spec::{
     SixDofController, SixDofControllerSpec,
 };
 pub use tabulated::{TabulatedPointMassControls, TabulatedPointMassSpec};
+pub use tabulated_reference::TabulatedReference;
 pub use tracking::{
     CycleObjective, CycleRequest, CycleSource, CycleTracker, OptimalCycleSpec,
     PointMassCycleTracker, ReferenceCycle, ReferenceSample, SIX_DOF_ALPHA_MARGIN_DEG,
     SIX_DOF_LIFT_MARGIN, SIX_DOF_TURN_COORDINATION_S, SixDofCycleTracker, SixDofLift,
-    TabulatedReference, TrackingGains,
+    TrackingGains,
 };
 pub use waypoint::{
     THESIS_CAPTURE_RADIUS_M, Waypoint, WaypointConfig, WaypointController, WaypointEnd,

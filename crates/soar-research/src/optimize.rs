@@ -459,7 +459,7 @@ pub fn family(
     request: &OptimizeRequest,
     progress: &mut dyn FnMut(&FamilyMember),
 ) -> Result<Vec<FamilyMember>, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Read {
+    let text = soar_aero::read_text_file(path).map_err(|source| ScenarioError::Read {
         path: path.to_owned(),
         source,
     })?;

@@ -311,3 +311,31 @@ fn a_family_warm_starts_and_the_minimum_wind_grows_with_the_floor() {
     assert!(header.starts_with("stop.ground_height_m,objective,converged,wind_scale"));
     assert_eq!(csv.lines().count(), 3);
 }
+
+/// A progress objective in a wind weaker than any cycle's minimum is proven infeasible — the
+/// min-wind problem of the same limits needs more wind — and named as the wind (exit 3); a
+/// closed track with a progress objective is refused as meaningless.
+#[test]
+fn too_weak_a_wind_is_proven_infeasible_and_a_closed_progress_refused() {
+    let set = |s: &str| s.parse::<Override>().unwrap();
+    let loaded = load_scenario(
+        &scenario("sachs-albatross-log-shear.ron"),
+        &[set("wind.reference.speed_mps=5.0")],
+    )
+    .unwrap();
+    let request = OptimizeRequest {
+        objective: Some(OptimizeObjective::Upwind),
+        ..OptimizeRequest::default()
+    };
+    let error = optimize(&loaded, &request, None).unwrap_err();
+    assert!(error.is_input_error(), "{error}");
+    let message = error.to_string();
+    assert!(
+        message.contains("infeasible") && message.contains("wind.reference.speed_mps"),
+        "{message}"
+    );
+    let loaded = load_scenario(&scenario("zhao-glider-linear-gradient.ron"), &[]).unwrap();
+    let error = optimize(&loaded, &request, None).unwrap_err();
+    assert!(error.is_input_error(), "{error}");
+    assert!(error.to_string().contains("optimize.closed"), "{error}");
+}

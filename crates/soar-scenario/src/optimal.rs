@@ -257,6 +257,23 @@ pub fn problem(
             ));
         }
     }
+    // Angle limits in the unit the user wrote them in (the optimizer's own check is in radians).
+    for (field, value) in [
+        ("optimize.bank_max_deg", spec.bank_max_deg),
+        ("optimize.flight_path_max_deg", spec.flight_path_max_deg),
+    ] {
+        if let Some(v) = value
+            && !(v > 0.0 && v <= 85.0)
+        {
+            return Err(ScenarioError::invalid(
+                path,
+                field,
+                format!(
+                    "an angle in degrees in (0, 85] (the equations are singular at 90°), found {v}"
+                ),
+            ));
+        }
+    }
     if let OptimizeObjective::Progress(bearing) = spec.objective
         && !bearing.is_finite()
     {
@@ -264,6 +281,22 @@ pub fn problem(
             path,
             "optimize.objective",
             format!("a finite bearing in degrees, found {bearing}"),
+        ));
+    }
+    if spec.closed
+        && matches!(
+            spec.objective,
+            OptimizeObjective::Progress(_)
+                | OptimizeObjective::Upwind
+                | OptimizeObjective::Downwind
+                | OptimizeObjective::Crosswind
+        )
+    {
+        return Err(ScenarioError::invalid(
+            path,
+            "optimize.closed",
+            "false for a progress objective (a ground track that returns to its start makes \
+             no progress: every closed cycle is optimal with 0 m/s)",
         ));
     }
     let stop = &scenario.stop;
@@ -448,6 +481,15 @@ fn solve(
             .solve()
             .or_else(|error| continuation(&optimizer, request, deadline, error)),
     };
+    let solved = match solved {
+        Err(TrajoptError::NotConverged { reason, last })
+            if !matches!(optimizer.problem().objective, Objective::MinWind) =>
+        {
+            Err(too_weak_a_wind(&optimizer, request, deadline)
+                .unwrap_or(TrajoptError::NotConverged { reason, last }))
+        }
+        other => other,
+    };
     let elapsed = start.elapsed().as_secs_f64();
     match solved {
         Ok(mut solution) => {
@@ -460,6 +502,32 @@ fn solve(
         }
         Err(source) => Err(OptimizeError::Problem { path, source }),
     }
+}
+
+/// The proof that a progress or energy problem at the scenario's wind (`k = 1`) has no cycle:
+/// the minimum-wind problem of the same limits converges with `k > 1`, so every periodic cycle
+/// under these limits needs a stronger wind. `None` when that solve does not converge or its
+/// `k` is at most 1 (then the failure was the solver's, not the problem's).
+fn too_weak_a_wind(
+    optimizer: &Optimizer,
+    request: &OptimizeRequest,
+    deadline: Option<Instant>,
+) -> Option<TrajoptError> {
+    let mut problem = optimizer.problem().clone();
+    problem.objective = Objective::MinWind;
+    let minimum = self::optimizer(problem, request, deadline)
+        .ok()?
+        .solve()
+        .ok()?;
+    (minimum.wind_scale > 1.0).then(|| TrajoptError::Infeasible {
+        constraint: "wind".to_owned(),
+        reason: format!(
+            "no periodic cycle under these limits at the scenario's wind: the weakest wind \
+                 with one is {:.4} times as strong{} (the min-wind objective's optimum)",
+            minimum.wind_scale,
+            wind_needed(&optimizer.problem().wind, minimum.wind_scale)
+        ),
+    })
 }
 
 /// The optimal cycle a tracking controller (`OptimalCycle`) asks for, as its reference: the

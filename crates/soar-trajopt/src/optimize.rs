@@ -446,6 +446,21 @@ impl Optimizer {
             mult = nlp.refined_multipliers(&outcome.multipliers);
             d = d.refined(&self.eq);
         }
+        self.finish(d, meshes, iterations, failure, start, warm)
+    }
+
+    /// The verified [`Solution`] of the last mesh's trajectory `d`: its forward-integration
+    /// closure, summary figures and stage; `NotConverged` with it when `failure` says why or
+    /// the closure fails.
+    fn finish(
+        &self,
+        d: Collocation,
+        meshes: Vec<MeshStep>,
+        iterations: usize,
+        mut failure: Option<String>,
+        start: Instant,
+        warm: bool,
+    ) -> Result<Solution, TrajoptError> {
         let turns = match self.problem.turn {
             Turn::Weave => 0.0,
             Turn::Loops(k) => f64::from(k),
