@@ -304,6 +304,14 @@ impl Problem {
             ));
         }
         let (profile, _) = Profile::from_wind(&self.wind)?;
+        if matches!(profile, Profile::Still | Profile::Uniform { .. }) {
+            // No gradient at any height: a uniform wind is still air seen from a moving frame.
+            return Err(TrajoptError::infeasible(
+                "wind",
+                "the wind is the same at every height (still or uniform): it is still air seen \
+                 from a moving frame, with no gradient to harvest energy from",
+            ));
+        }
         let grad = profile.max_gradient_above(l.floor_height_m);
         if grad <= 0.0 {
             let reason = match profile {

@@ -31,6 +31,27 @@ fn invalid_fields_are_named() {
     }
 }
 
+/// A wind without a gradient at any height is refused naming the wind, the user's field.
+#[test]
+fn a_uniform_wind_is_infeasible_naming_the_wind() {
+    use soar_atmosphere::{Uniform, UniformSpec};
+    let mut p = common::sachs();
+    p.wind = WindModel::Uniform(
+        Uniform::new(UniformSpec {
+            speed_mps: 10.0,
+            from_deg: 270.0,
+        })
+        .unwrap(),
+    );
+    match Optimizer::new(p, SolveOptions::default()) {
+        Err(TrajoptError::Infeasible { constraint, reason }) => {
+            assert_eq!(constraint, "wind");
+            assert!(reason.contains("still air"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
 #[test]
 fn floor_above_the_sheared_layer_is_infeasible() {
     let mut p = common::zhao();
