@@ -213,10 +213,12 @@ fn replay_period_s(loaded: &LoadedScenario) -> f64 {
 /// `the_optimum_replays_in_soars_runner_and_is_sustained`).
 pub const DEFAULT_REPLAY_PERIODS: u32 = 8;
 
-/// How far below the optimum's own extremes the replay's stops sit: the floor by the height
-/// closure tolerance (1 % of the swing + 0.1 m), the load factor by 5 %, and the stall speed
-/// by 10 % of the optimum's lowest airspeed (assumed: a tracker's corrections stay inside).
-const REPLAY_LOAD_MARGIN: f64 = 1.05;
+/// How far beyond the optimum's own extremes the replay's stops sit: the floor by the height
+/// closure tolerance (1 % of the swing + 0.1 m), the load factor by 20 %, and the stall speed
+/// by 10 % of the optimum's lowest airspeed (assumed: a tracker's corrections, and the
+/// open-loop energy replay's drift, stay inside; with 5 % the energy replays of Barnes'
+/// albatross ended on the load-factor stop in their last seconds).
+const REPLAY_LOAD_MARGIN: f64 = 1.2;
 const REPLAY_STALL_MARGIN: f64 = 0.9;
 
 /// `to` relative to the folder `from_dir` (both made absolute), e.g. `../aircraft-data/x.ron`;

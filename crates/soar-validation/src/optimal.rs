@@ -15,8 +15,8 @@ use crate::{ValidationError, load};
 const ZHAO: &str = "scenarios/zhao-glider-linear-gradient.ron";
 const SACHS: &str = "scenarios/sachs-albatross-log-shear.ron";
 
-/// Relative drift allowed for an optimum on a fresh run (assumed: the SQP stops at 1e-7
-/// relative and the mesh at 0.1 %; 1e-6 of the value leaves room for the last digits of the
+/// Relative drift allowed for an optimum on a fresh run (assumed: the interior point stops at a
+/// scaled KKT error of 1e-8 and the mesh at 0.1 %; 1e-6 of the value leaves room for the last digits of the
 /// iteration to move with the platform's libm, far below the tolerances against the sources).
 const OPTIMUM_DRIFT: f64 = 1e-6;
 
@@ -66,7 +66,7 @@ fn zhao_rows(root: &Path, rows: &mut Vec<Row>) -> Result<(), ValidationError> {
         s.load_factor_max,
         1e-3,
         Digits::Fixed(4),
-        "an active bound holds to the SQP's tolerance",
+        "an active bound holds to the solver's tolerance",
     )));
     closure_rows("zhao", &s, rows);
     Ok(())
@@ -152,7 +152,7 @@ fn closure_rows(name: &str, s: &Solution, rows: &mut Vec<Row>) {
                 "open loop over one unstable period; bound: the optimizer's closure tolerance",
             )
             // The closure error is the residue of a converged solve: its value moves with the
-            // SQP's last iterations, the bound is what is checked.
+            // solver's last iterations, the bound is what is checked.
             .drift(tolerance),
         );
     }
@@ -218,15 +218,15 @@ pub fn section(root: &Path) -> Result<Section, ValidationError> {
     Ok(Section {
         number: 6,
         title: "Optimal cycles".into(),
-        intro:
-            "`soar optimize` (soar-research on soar-trajopt: Hermite–Simpson collocation, an SQP \
-                with exact dual-number derivatives and Clarabel QPs, mesh refinement to 0.1 %) \
+        intro: "`soar optimize` (soar-research on soar-trajopt: Hermite–Simpson collocation, an \
+                interior-point NLP solver with exact dual-number derivatives, mesh refinement to \
+                0.1 %) \
                 from the shipped scenario files `scenarios/zhao-glider-linear-gradient.ron` and \
                 `scenarios/sachs-albatross-log-shear.ron`, against the published optimal-control \
                 results; every optimum is flown forward with soar-dynamics' point mass and RK4 \
                 for one period, and its closure errors are bounded by the optimizer's \
                 tolerances (docs/research-tools.md)."
-                .into(),
+            .into(),
         rows,
         notes: Vec::new(),
         figures,
