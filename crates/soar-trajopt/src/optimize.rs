@@ -225,19 +225,31 @@ impl Optimizer {
     pub fn solve(&self) -> Result<Solution, TrajoptError> {
         let start = Instant::now();
         if matches!(self.problem.objective, Objective::Energy)
-            && let Some(solution) = self.energy_from_min_wind(start)
+            && let Some(solution) = self.from_min_wind_cycle(start)
         {
             return Ok(solution);
         }
         let guess = initial_guess(&self.problem, &self.eq, self.options.initial_intervals);
-        self.run(guess, start, false)
+        let cold = self.run(guess, start, false);
+        match cold {
+            Err(TrajoptError::NotConverged { reason, last })
+                if matches!(self.problem.objective, Objective::Progress { .. }) =>
+            {
+                // A progress cycle that the built-in guess does not lead to is often reached
+                // from the minimum-wind cycle of the same limits (a soaring cycle, close to
+                // periodic in the stronger wind).
+                self.from_min_wind_cycle(start)
+                    .ok_or(TrajoptError::NotConverged { reason, last })
+            }
+            other => other,
+        }
     }
 
-    /// The energy objective from the minimum-wind cycle of the same limits: that cycle, flown in
-    /// the stronger wind `k = 1`, gains energy, so it starts the solver on the branch of soaring
-    /// cycles (from the built-in guess the albatross' energy solve ended at a stationary point
-    /// losing 50 J per cycle). `None` when either stage fails: the cold solve is then tried.
-    fn energy_from_min_wind(&self, start: Instant) -> Option<Solution> {
+    /// The energy (or progress) objective from the minimum-wind cycle of the same limits: that
+    /// cycle, flown in the stronger wind `k = 1`, gains energy, so it starts the solver on the
+    /// branch of soaring cycles (from the built-in guess the albatross' energy solve ended at a
+    /// stationary point losing 50 J per cycle). `None` when either stage fails.
+    fn from_min_wind_cycle(&self, start: Instant) -> Option<Solution> {
         let mut min_wind = self.clone();
         min_wind.problem.objective = Objective::MinWind;
         let first = min_wind.solve().ok()?;
@@ -251,7 +263,7 @@ impl Optimizer {
             })
             .collect();
         stages.extend(solution.stages.drain(..).map(|mut s| {
-            s.name = format!("the energy objective from it: {}", s.name);
+            s.name = format!("the objective itself from it: {}", s.name);
             s
         }));
         solution.iterations = stages.iter().map(|s| s.iterations).sum();

@@ -31,7 +31,9 @@ pub const NX: usize = 6;
 pub const NU: usize = 2;
 const NODE: usize = NX + NU;
 const IV: usize = 2 * NODE + NU + 2;
-const IO: usize = NX + 4;
+/// Rows of an interval block: the six defects, then the midpoint's load factor, its two wingtip
+/// heights, its height (the floor), its airspeed and its flight-path angle.
+const IO: usize = NX + 6;
 const NO_NODE: usize = 3;
 /// Whether the floor also binds the Hermite midpoint states.
 const FLOOR_AT_MIDPOINTS: bool = true;
@@ -159,6 +161,8 @@ pub(crate) enum RowKind {
     LoadFactor,
     Wingtip,
     Floor,
+    MidpointAirspeed,
+    MidpointFlightPath,
     Periodic(usize),
     Closed(usize),
 }
@@ -178,6 +182,8 @@ impl RowKind {
             Self::LoadFactor => "limits.load_factor".into(),
             Self::Wingtip => "limits.wingtip_clearance".into(),
             Self::Floor => "limits.floor_height_m".into(),
+            Self::MidpointAirspeed => "airspeed bounds at an interval midpoint".into(),
+            Self::MidpointFlightPath => "limits.flight_path_max_rad at an interval midpoint".into(),
             Self::Periodic(s) => format!("periodicity of {}", S[*s]),
             Self::Closed(s) => format!("closure of the ground track ({})", S[*s]),
         }
@@ -282,6 +288,17 @@ impl Nlp {
                 },
                 inf,
                 RowKind::Floor,
+            );
+            // The nodes' airspeed and flight-path bounds at the Hermite midpoint too: without
+            // them a coarse mesh's optimum can route its midpoint states through V → 0 or
+            // γ → 90°, where the rates are unbounded, and "travel" by the discretisation (a
+            // 32-interval optimum of 26 m/s upwind in a 15 m/s wind that the 64-interval mesh
+            // could not even start from).
+            push(var_lo[3], var_hi[3], RowKind::MidpointAirspeed);
+            push(
+                -l.flight_path_max_rad,
+                l.flight_path_max_rad,
+                RowKind::MidpointFlightPath,
             );
         }
         for _ in 0..=n {
@@ -645,7 +662,9 @@ impl IntervalBlock<'_> {
             6 => eq.load_factor(xm[2], xm[3], um[0]),
             7 => (xm[2] - tip) * (1.0 / s.x[2]),
             8 => (xm[2] + tip) * (1.0 / s.x[2]),
-            _ => xm[2] * (1.0 / s.x[2]),
+            9 => xm[2] * (1.0 / s.x[2]),
+            10 => xm[3] * (1.0 / s.x[3]),
+            _ => xm[4],
         })
     }
 }

@@ -182,8 +182,9 @@ fn progress_and_energy_objectives() {
 /// (`h − (b/2)·|sin μ·cos γ| ≥ 0`), the optimum keeps every collocated wingtip above the floor
 /// and the CG higher than the floor where the bird banks.
 #[test]
-#[ignore = "unmet: the SQP converges only linearly on this optimum's floor arc and stops at \
-            the 1000-iteration limit on 32 intervals (violation ~2e-7); see README, Limits"]
+#[ignore = "unmet: the optimum rides the floor in the bottom metre, where the log profile's \
+            linear segment is steepest, and the mesh objective still moves by more than 0.1 % \
+            between 128 and 256 intervals; see README, Limits"]
 fn wingtip_clearance_holds() {
     let mut p = common::sachs();
     p.limits.floor_height_m = 0.0;
