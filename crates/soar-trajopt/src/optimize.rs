@@ -225,7 +225,7 @@ impl Optimizer {
     pub fn solve(&self) -> Result<Solution, TrajoptError> {
         let start = Instant::now();
         if matches!(self.problem.objective, Objective::Energy)
-            && let Some(solution) = self.from_min_wind_cycle(start)
+            && let Some(solution) = self.solve_via_min_wind_cycle(start)
         {
             return Ok(solution);
         }
@@ -238,7 +238,7 @@ impl Optimizer {
                 // A progress cycle that the built-in guess does not lead to is often reached
                 // from the minimum-wind cycle of the same limits (a soaring cycle, close to
                 // periodic in the stronger wind).
-                self.from_min_wind_cycle(start)
+                self.solve_via_min_wind_cycle(start)
                     .ok_or(TrajoptError::NotConverged { reason, last })
             }
             other => other,
@@ -249,7 +249,7 @@ impl Optimizer {
     /// cycle, flown in the stronger wind `k = 1`, gains energy, so it starts the solver on the
     /// branch of soaring cycles (from the built-in guess the albatross' energy solve ended at a
     /// stationary point losing 50 J per cycle). `None` when either stage fails.
-    fn from_min_wind_cycle(&self, start: Instant) -> Option<Solution> {
+    fn solve_via_min_wind_cycle(&self, start: Instant) -> Option<Solution> {
         let mut min_wind = self.clone();
         min_wind.problem.objective = Objective::MinWind;
         let first = min_wind.solve().ok()?;
