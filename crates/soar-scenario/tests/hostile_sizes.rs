@@ -45,7 +45,10 @@ fn a_huge_duration_is_refused_naming_duration_s() {
         assert!(message.contains("integrator.dt_s = 0.01 s"), "{message}");
         assert!(message.contains("at most 1e8"), "{message}");
         // In the form the user writes numbers, not 10000000 or 0.000000000001.
-        assert!(message.contains(&format!("duration_s = {duration} s")), "{message}");
+        assert!(
+            message.contains(&format!("duration_s = {duration} s")),
+            "{message}"
+        );
     }
     // The same through a command's duration override, which is named as such.
     let message = prepared_error(
