@@ -74,6 +74,15 @@ pub(super) fn solve(
             path: path.clone(),
             source,
         })?;
+    // A progress cycle is periodic in airspeed at the scenario's wind: when the weakest wind
+    // with any cycle under these limits is stronger, the problem has no solution, and that is
+    // quicker to prove first than to find by a failed search.
+    if warm.is_none()
+        && matches!(optimizer.problem().objective, Objective::Progress { .. })
+        && let Some(source) = too_weak_a_wind(&optimizer, request, deadline)
+    {
+        return Err(OptimizeError::Problem { path, source });
+    }
     let solved = match warm {
         Some(previous) => optimizer.solve_from(previous),
         None => optimizer
@@ -114,9 +123,10 @@ pub(super) fn too_weak_a_wind(
 ) -> Option<TrajoptError> {
     let mut problem = optimizer.problem().clone();
     problem.objective = Objective::MinWind;
-    let minimum = self::optimizer(problem, request, deadline)
-        .ok()?
+    let min_wind = self::optimizer(problem, request, deadline).ok()?;
+    let minimum = min_wind
         .solve()
+        .or_else(|error| continuation(&min_wind, request, deadline, error))
         .ok()?;
     (minimum.wind_scale > 1.0).then(|| TrajoptError::Infeasible {
         constraint: "wind".to_owned(),
