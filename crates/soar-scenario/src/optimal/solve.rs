@@ -90,8 +90,10 @@ pub(super) fn solve(
             .or_else(|error| continuation(&optimizer, request, deadline, error)),
     };
     let solved = match solved {
+        // Only a progress cycle (periodic in airspeed) needs the minimum wind: an energy cycle
+        // may lose energy, so a weak wind does not make it infeasible.
         Err(TrajoptError::NotConverged { reason, last })
-            if !matches!(optimizer.problem().objective, Objective::MinWind) =>
+            if matches!(optimizer.problem().objective, Objective::Progress { .. }) =>
         {
             Err(too_weak_a_wind(&optimizer, request, deadline)
                 .unwrap_or(TrajoptError::NotConverged { reason, last }))
@@ -112,7 +114,7 @@ pub(super) fn solve(
     }
 }
 
-/// The proof that a progress or energy problem at the scenario's wind (`k = 1`) has no cycle:
+/// The proof that a progress problem at the scenario's wind (`k = 1`) has no cycle:
 /// the minimum-wind problem of the same limits converges with `k > 1`, so every periodic cycle
 /// under these limits needs a stronger wind. `None` when that solve does not converge or its
 /// `k` is at most 1 (then the failure was the solver's, not the problem's).
