@@ -303,7 +303,7 @@ pub fn replay_scenario(
             }
         };
         // The last sample is the first one period later: a reference holds one period.
-        let samples = &history[..history.len().saturating_sub(1).max(1)];
+        let samples = &history[..history.len().saturating_sub(1).max(1).min(history.len())];
         let column = |f: &dyn Fn(&soar_trajopt::Sample) -> f64| samples.iter().map(f).collect();
         let reference = TabulatedReference {
             period_s: solution.period_s,
